@@ -1,0 +1,11 @@
+#pragma once
+// Whole-file writes that never leave a half-written file behind: write to PATH.tmp, flush, check,
+// rename over PATH. A full disk or a missing directory is a std::runtime_error naming the path.
+#include <string>
+
+namespace kerb::env {
+
+void write_file_atomic(const std::string& path, const std::string& content);
+std::string read_file(const std::string& path);
+
+}  // namespace kerb::env

@@ -1,0 +1,64 @@
+#pragma once
+// Draws a CarRacing frame the way Gymnasium's _render does — camera zoom over the first second,
+// rotation with the car, background, grass, road with stripes, kerbs, car, indicator bar and score —
+// but straight at the output size with area-coverage anti-aliasing (see raster.h). Knows nothing of
+// Box2D: the env hands it a Scene of plain numbers.
+#include <array>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "env/car_dynamics.h"
+#include "env/constants.h"
+#include "env/raster.h"
+#include "env/track.h"
+
+namespace kerb::env {
+
+struct RoadPoly {
+  Quad quad;
+  const Rgb* color;  // points at the tile's live colour (flattens on contact) or a kerb colour
+  bool kerb;
+  Vec2d centre;
+  double radius;
+};
+
+struct BodyPose {
+  double x = 0, y = 0, angle = 0;
+};
+
+struct Scene {
+  double t = 0;  // seconds since reset: drives the zoom
+  Rgb bg_color = kBgColor, grass_color = kGrassColor;
+  const std::vector<RoadPoly>* road = nullptr;
+  BodyPose hull;
+  std::array<BodyPose, 4> wheels{};
+  std::array<double, 4> wheel_phase{}, wheel_omega{};
+  double hull_speed = 0, hull_angular_velocity = 0, steer_joint_angle = 0;
+  double reward = 0;  // the accumulated reward shown as the score
+  const std::deque<Particle>* particles = nullptr;
+};
+
+// Road polygons of a track in Gymnasium's road_poly order (tile i, then its kerb).
+std::vector<RoadPoly> build_road_polys(const Track& track, const std::vector<Tile>& tiles);
+
+class Renderer {
+ public:
+  // out must be CV_8UC3 of the wanted size (96x96 observations, 600x400 videos); RGB channel order.
+  void draw(const Scene& scene, cv::Mat& out, bool draw_particles);
+
+ private:
+  void draw_score(const std::string& text, cv::Mat& out);
+  const cv::Mat& glyph(char c, int pos, int len, int w, int h);
+  struct Glyph {
+    char c;
+    int pos, len, w, h;
+    cv::Mat patch;  // the glyph alone, area-averaged to the output's [0,125)x[700,800) corner
+  };
+  std::vector<Glyph> glyphs_;
+  cv::Mat hi_res_, score_;
+};
+
+}  // namespace kerb::env

@@ -1,0 +1,1 @@
+# optim/ arrives with issue 4 (the Adam family over flat buffers).

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs Kerb's build and test dependencies from Debian 12 packages. Idempotent: packages already
+# present are left alone, and apt-get update runs only when something is missing.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libbox2d-dev libeigen3-dev libopencv-dev libnlopt-cxx-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
