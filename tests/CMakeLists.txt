@@ -1,16 +1,14 @@
 include(GoogleTest)
-set(KERB_VECTORS_DIR "${PROJECT_SOURCE_DIR}/../shared/spec/gymnasium-vectors" CACHE PATH
-    "Gymnasium reference vectors (shared/spec/gymnasium-vectors)")
-if(NOT EXISTS "${KERB_VECTORS_DIR}/track_seed0.json")
-  set(KERB_VECTORS_DIR "${PROJECT_SOURCE_DIR}/tests/data/gymnasium-vectors" CACHE PATH "" FORCE)
-endif()
+set(KERB_VECTORS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data/gymnasium-vectors")
 
 add_executable(kerb_env_tests
+  unit/env/vectors.cpp
   unit/env/test_numpy_rng.cpp
   unit/env/test_track.cpp
   unit/env/test_car_racing.cpp
   unit/env/test_raster.cpp
   unit/env/test_render.cpp
+  unit/env/test_cli.cpp
 )
 target_link_libraries(kerb_env_tests PRIVATE kerb_env kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json
   opencv_imgcodecs opencv_imgproc)

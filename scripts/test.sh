@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs dependencies, builds, and passes the tests: the Release build runs every label that is
+# not `slow`; an ASan+UBSan build runs the unit tests again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh build
+(cd build && ctest --output-on-failure -LE slow -j"$(nproc)")
+if [ "${KERB_SKIP_SANITIZE:-0}" != "1" ]; then
+  scripts/build.sh build-asan -DKERB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKERB_BUILD_BENCHMARKS=OFF
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -L unit -j"$(nproc)")
+fi
+echo "tests passed"

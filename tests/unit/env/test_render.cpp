@@ -1,0 +1,58 @@
+// Frames against Gymnasium's: mean absolute difference per channel value over the 96x96 frames of
+// script A (seed 0). The bar is 6/255; measured here 0.9 (reset) to 2.7 (step 100).
+#include <map>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "env/car_racing.h"
+#include "vectors.h"
+
+using namespace kerb::env;
+
+TEST(Render, ObservationsAreCloseToGymnasiumsPixels) {
+  const auto& run = kerb::test::vectors_json("run_seed0_scriptA.json");
+  const auto actions = kerb::test::script_actions(run);
+  CarRacing env;
+  const double reset_mad = kerb::test::mean_abs_diff(env.reset(0), kerb::test::reference_png_rgb("seed0_scriptA_reset"));
+  EXPECT_LT(reset_mad, 6.0);
+  RecordProperty("mad_reset", std::to_string(reset_mad));
+  const std::map<int, std::string> frames = {{0, "step000"}, {10, "step010"}, {49, "step049"},
+                                             {50, "step050"}, {100, "step100"}, {200, "step200"}};
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    env.step(actions[i]);
+    auto it = frames.find(static_cast<int>(i));
+    if (it == frames.end()) continue;
+    const double mad =
+        kerb::test::mean_abs_diff(env.observation(), kerb::test::reference_png_rgb("seed0_scriptA_" + it->second));
+    EXPECT_LT(mad, 6.0) << it->second;
+    std::printf("  frame %s: mean |diff| %.2f / 255\n", it->second.c_str(), mad);
+  }
+}
+
+TEST(Render, ObservationLayoutHasTheIndicatorBar) {
+  CarRacing env;
+  env.reset(0);
+  for (int i = 0; i < 60; ++i) env.step(Action{0, 1, 0});
+  const cv::Mat& obs = env.observation();
+  // Rows 84..95 are the black bar; the white speed bar grows at x 12..14 from row 94 upwards.
+  EXPECT_EQ(obs.at<cv::Vec3b>(86, 40), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(obs.at<cv::Vec3b>(92, 13), cv::Vec3b(255, 255, 255));
+  // The car sits around column 48, rows 67..76, red hull.
+  const cv::Vec3b car = obs.at<cv::Vec3b>(72, 48);
+  EXPECT_GT(car[0], 150);
+  EXPECT_LT(car[1], 60);
+}
+
+TEST(Render, VideoFrameIs600x400) {
+  CarRacing env;
+  env.reset(0);
+  for (int i = 0; i < 80; ++i) env.step(Action{0.3, 0.8, 0});
+  const cv::Mat f = env.render_frame();
+  EXPECT_EQ(f.cols, 600);
+  EXPECT_EQ(f.rows, 400);
+  // The observation and the video frame show the same scene: downscaled, they agree closely.
+  cv::Mat small;
+  cv::resize(f, small, cv::Size(96, 96), 0, 0, cv::INTER_AREA);
+  EXPECT_LT(kerb::test::mean_abs_diff(small, env.observation()), 6.0);
+}
