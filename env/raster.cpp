@@ -11,6 +11,8 @@ namespace {
 struct Edge {
   // d(x, y) = a x + b y + c >= 0 inside, |(a, b)| = 1.
   double a, b, c;
+  double inv_a;      // 1 / a, for the per-row span ends
+  double ylo, yhi;   // the edge's vertical extent
   double lo, hi, w;  // coverage shape and half-extent of the pixel's projection on the normal
   bool hard;
   // Hard edges: canonical endpoints (p below q, ties by x) so both polygons sharing the edge get the
@@ -25,18 +27,6 @@ inline void blend(std::uint8_t* px, Rgb8 c, double cov) {
 }
 
 }  // namespace
-
-double halfplane_coverage(double d, double lo, double hi) {
-  const double w = 0.5 * (lo + hi);
-  const double t = d + w;
-  if (t <= 0) return 0;
-  if (t >= 2 * w) return 1;
-  if (lo < 1e-6) return std::clamp(d + 0.5, 0.0, 1.0);
-  if (t < lo) return t * t / (2 * lo * hi);
-  if (t < hi) return (t - 0.5 * lo) / hi;
-  const double u = 2 * w - t;
-  return 1 - u * u / (2 * lo * hi);
-}
 
 Raster::Raster(cv::Mat& image) : img_(image), w_(image.cols), h_(image.rows) {}
 
@@ -87,10 +77,13 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     e.a = -dy / len * orient;
     e.b = dx / len * orient;
     e.c = -(e.a * p.x + e.b * p.y);
+    e.inv_a = std::abs(e.a) < 1e-9 ? 0.0 : 1.0 / e.a;
     e.hard = (hard_edges >> i) & 1u;
     e.lo = std::min(std::abs(e.a), std::abs(e.b));
     e.hi = std::max(std::abs(e.a), std::abs(e.b));
     e.w = e.hard ? 0.0 : 0.5 * (e.lo + e.hi);
+    e.ylo = std::min(p.y, q.y);
+    e.yhi = std::max(p.y, q.y);
     const bool p_first = p.y < q.y || (p.y == q.y && p.x < q.x);
     e.p = p_first ? p : q;
     e.q = p_first ? q : p;
@@ -107,8 +100,14 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     int lo_any = bx0, hi_any = bx1;   // pixels with any coverage
     int lo_full = -kBig, hi_full = kBig;  // pixels covered fully by every non-horizontal edge
     bool empty = false;
-    for (int k = 0; k < ne && !empty; ++k) {
-      const Edge& e = edges[k];
+    // On a row of a convex polygon only the edges crossing it bound the span; edges more than a
+    // couple of pixels away vertically are implied by them (up to slivers thinner than a pixel).
+    int active[8];
+    int na = 0;
+    for (int k = 0; k < ne; ++k)
+      if (edges[k].ylo <= yi + 3 && edges[k].yhi >= yi - 2) active[na++] = k;
+    for (int ka = 0; ka < na && !empty; ++ka) {
+      const Edge& e = edges[active[ka]];
       if (e.hard) {
         if (e.p.y == e.q.y) {  // horizontal: the whole row is on one side
           const bool above = yc > e.p.y;
@@ -136,8 +135,8 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
         continue;
       }
       // Any coverage: a xc + base > -w. Full coverage: a xc + base >= w.
-      const double x_any = (-e.w - base) / e.a - 0.5;
-      const double x_full = (e.w - base) / e.a - 0.5;
+      const double x_any = (-e.w - base) * e.inv_a - 0.5;
+      const double x_full = (e.w - base) * e.inv_a - 0.5;
       auto clampi = [&](double f) { return f < -kBig ? -kBig : (f > kBig ? kBig : static_cast<int>(f)); };
       if (e.a > 0) {
         lo_any = std::max(lo_any, clampi(std::floor(x_any)));
@@ -152,8 +151,8 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     auto edge_pixel = [&](int xi) {
       const double xc = xi + 0.5;
       double cov = row_factor;
-      for (int k = 0; k < ne && cov > 0; ++k) {
-        const Edge& e = edges[k];
+      for (int ka = 0; ka < na && cov > 0; ++ka) {
+        const Edge& e = edges[active[ka]];
         if (e.hard || std::abs(e.a) < 1e-9) continue;
         cov *= halfplane_coverage(e.a * xc + e.b * yc + e.c, e.lo, e.hi);
       }

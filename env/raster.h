@@ -49,6 +49,16 @@ class Raster {
 
 // Fraction of a unit pixel square on the inside of a line at signed distance d from its centre,
 // the line's unit normal having components of magnitude lo <= hi.
-double halfplane_coverage(double d, double lo, double hi);
+inline double halfplane_coverage(double d, double lo, double hi) {
+  const double w = 0.5 * (lo + hi);
+  const double t = d + w;
+  if (t <= 0) return 0;
+  if (t >= 2 * w) return 1;
+  if (lo < 1e-6) return d + 0.5 < 0 ? 0 : (d + 0.5 > 1 ? 1 : d + 0.5);
+  if (t < lo) return t * t / (2 * lo * hi);
+  if (t < hi) return (t - 0.5 * lo) / hi;
+  const double u = 2 * w - t;
+  return 1 - u * u / (2 * lo * hi);
+}
 
 }  // namespace kerb::env

@@ -155,44 +155,48 @@ int cmd_replay(std::uint64_t seed, const std::string& actions, bool discrete, co
   return 0;
 }
 
-// Drives the pure-pursuit car over several tracks, stepping physics only and then physics plus the
-// 96x96 frame on the same actions; resets are timed apart.
+// Drives the pure-pursuit car over several tracks. Each step is timed as physics, then its 96x96
+// frame is drawn and timed apart, so both figures come from the same states, interleaved (drift on
+// a shared machine hits both alike). Resets are timed apart too.
 int cmd_bench(int steps) {
   using clock = std::chrono::steady_clock;
-  auto run = [&](bool render, double& reset_ms) {
-    ke::CarRacingConfig cfg;
-    cfg.render_observation = render;
-    ke::CarRacing env(cfg);
-    std::uint64_t seed = 0;
-    double step_s = 0, reset_s = 0;
-    int resets = 0;
-    auto t0 = clock::now();
-    env.reset(seed++);
-    reset_s += std::chrono::duration<double>(clock::now() - t0).count();
-    ++resets;
-    for (int i = 0; i < steps; ++i) {
-      const ke::Action a = ke::pure_pursuit_action(env);
-      t0 = clock::now();
-      const ke::StepResult r = env.step(a);
-      step_s += std::chrono::duration<double>(clock::now() - t0).count();
-      if (r.terminated || r.truncated) {
-        t0 = clock::now();
-        env.reset(seed++);
-        reset_s += std::chrono::duration<double>(clock::now() - t0).count();
-        ++resets;
-      }
-    }
-    reset_ms = 1e3 * reset_s / resets;
-    return steps / step_s;
+  ke::CarRacingConfig cfg;
+  cfg.render_observation = false;
+  ke::CarRacing env(cfg);
+  std::uint64_t seed = 0;
+  double physics_s = 0, render_s = 0, reset_s = 0;
+  int resets = 0;
+  auto t0 = clock::now();
+  auto lap = [&](double& acc) {
+    const auto t1 = clock::now();
+    acc += std::chrono::duration<double>(t1 - t0).count();
+    t0 = t1;
   };
-  double reset_phys = 0, reset_render = 0;
-  const double physics = run(false, reset_phys);
-  const double rendered = run(true, reset_render);
-  std::cout << fmt::format("carracing bench: {} steps each, one core, pure-pursuit driver, seeds from 0\n", steps);
-  std::cout << fmt::format("  physics only          {:9.0f} steps/s  ({:6.1f} us/step)\n", physics, 1e6 / physics);
-  std::cout << fmt::format("  physics + 96x96 frame {:9.0f} steps/s  ({:6.1f} us/step)\n", rendered, 1e6 / rendered);
-  std::cout << fmt::format("  rendered/physics step cost ratio {:.2f}\n", physics / rendered);
-  std::cout << fmt::format("  reset (track + world + first step) {:.2f} ms\n", 0.5 * (reset_phys + reset_render));
+  env.reset(seed++);
+  lap(reset_s);
+  ++resets;
+  for (int i = 0; i < steps; ++i) {
+    const ke::Action a = ke::pure_pursuit_action(env);
+    t0 = clock::now();
+    const ke::StepResult r = env.step(a);
+    lap(physics_s);
+    env.render_observation();
+    lap(render_s);
+    if (r.terminated || r.truncated) {
+      env.reset(seed++);
+      lap(reset_s);
+      ++resets;
+    }
+  }
+  const double phys_us = 1e6 * physics_s / steps, render_us = 1e6 * render_s / steps;
+  std::cout << fmt::format("carracing bench: {} steps, one core, pure-pursuit driver, seeds from 0 ({} resets)\n",
+                           steps, resets);
+  std::cout << fmt::format("  physics only          {:9.0f} steps/s  ({:6.1f} us/step)\n", 1e6 / phys_us, phys_us);
+  std::cout << fmt::format("  96x96 frame alone                       ({:6.1f} us/frame)\n", render_us);
+  std::cout << fmt::format("  physics + 96x96 frame {:9.0f} steps/s  ({:6.1f} us/step)\n", 1e6 / (phys_us + render_us),
+                           phys_us + render_us);
+  std::cout << fmt::format("  rendered step / physics step = {:.2f}\n", (phys_us + render_us) / phys_us);
+  std::cout << fmt::format("  reset (track + world + first step) {:.2f} ms\n", 1e3 * reset_s / resets);
   return 0;
 }
 
