@@ -1,1 +1,4 @@
-# optim/ arrives with issue 4 (the Adam family over flat buffers).
+# kerb_optim: optimizers over flat float buffers. Depends on nothing but the standard library.
+add_library(kerb_optim optimizer.cpp adam.cpp sgd.cpp clip.cpp schedule.cpp)
+target_include_directories(kerb_optim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kerb_optim PRIVATE kerb_flags)

@@ -16,3 +16,10 @@ target_compile_definitions(kerb_env_tests PRIVATE KERB_VECTORS_DIR="${KERB_VECTO
   KERB_CARRACING_BIN="$<TARGET_FILE:carracing>")
 add_dependencies(kerb_env_tests carracing)
 gtest_discover_tests(kerb_env_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(kerb_optim_tests
+  unit/optim/test_adam.cpp
+  unit/optim/test_sgd_clip_schedule.cpp
+)
+target_link_libraries(kerb_optim_tests PRIVATE kerb_optim kerb_flags GTest::gtest_main)
+gtest_discover_tests(kerb_optim_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
