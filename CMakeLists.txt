@@ -20,6 +20,7 @@ include(cmake/KerbDependencies.cmake)
 
 add_subdirectory(env)
 add_subdirectory(optim)
+add_subdirectory(ppo)
 
 if(KERB_BUILD_TESTS)
   enable_testing()

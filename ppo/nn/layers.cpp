@@ -1,0 +1,230 @@
+#include "ppo/nn/layers.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/QR>
+
+namespace kerb::nn {
+namespace {
+
+template <class T>
+using RowMap = Eigen::Map<Mat<T>>;
+template <class T>
+using VecMap = Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>>;
+
+// Orthogonal init (Saxe et al.; torch.nn.init.orthogonal_): QR of a Gaussian matrix, sign-fixed,
+// scaled by gain, for a (rows, cols) weight.
+template <class T>
+void orthogonal(T* w, int rows, int cols, double gain, std::mt19937_64& rng) {
+  std::normal_distribution<double> nd(0.0, 1.0);
+  const bool tall = rows >= cols;
+  Eigen::MatrixXd a(tall ? rows : cols, tall ? cols : rows);
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) a(i, j) = nd(rng);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+  Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(a.rows(), a.cols());
+  const Eigen::MatrixXd r = qr.matrixQR();
+  for (int j = 0; j < q.cols(); ++j)
+    if (r(j, j) < 0) q.col(j) *= -1;
+  if (!tall) q.transposeInPlace();
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) w[i * cols + j] = static_cast<T>(gain * q(i, j));
+}
+
+// PyTorch's default for Linear and Conv2d: kaiming_uniform(a = sqrt(5)) for the weight, which is
+// U(-1/sqrt(fan_in), 1/sqrt(fan_in)), and the same bound for the bias.
+template <class T>
+void torch_default(T* w, std::size_t nw, T* b, std::size_t nb, int fan_in, std::mt19937_64& rng) {
+  const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
+  std::uniform_real_distribution<double> ud(-bound, bound);
+  for (std::size_t i = 0; i < nw; ++i) w[i] = static_cast<T>(ud(rng));
+  for (std::size_t i = 0; i < nb; ++i) b[i] = static_cast<T>(ud(rng));
+}
+
+template <class T>
+class Linear final : public Layer<T> {
+ public:
+  Linear(Shape in, int out) : in_(in.size()), out_(out) {}
+  std::string name() const override { return "linear(" + std::to_string(in_) + "->" + std::to_string(out_) + ")"; }
+  Shape output_shape() const override { return {out_, 1, 1}; }
+  std::size_t num_params() const override { return static_cast<std::size_t>(out_) * in_ + out_; }
+  void bind(T* p, T* g) override { p_ = p, g_ = g; }
+  void init(InitKind kind, double gain, std::mt19937_64& rng) override {
+    if (kind == InitKind::kOrthogonal) {
+      orthogonal(p_, out_, in_, gain, rng);
+      for (int i = 0; i < out_; ++i) p_[static_cast<std::size_t>(out_) * in_ + i] = 0;
+    } else {
+      torch_default(p_, static_cast<std::size_t>(out_) * in_, p_ + static_cast<std::size_t>(out_) * in_, out_, in_, rng);
+    }
+  }
+  void forward(const Mat<T>& x, Mat<T>& y) override {
+    const RowMap<T> w(p_, out_, in_);
+    const VecMap<T> b(p_ + static_cast<std::size_t>(out_) * in_, out_);
+    y.noalias() = x * w.transpose();
+    y.rowwise() += b.transpose();
+  }
+  void backward(const Mat<T>& x, const Mat<T>&, const Mat<T>& dy, Mat<T>* dx) override {
+    RowMap<T> gw(g_, out_, in_);
+    VecMap<T> gb(g_ + static_cast<std::size_t>(out_) * in_, out_);
+    gw.noalias() += dy.transpose() * x;
+    gb += dy.colwise().sum().transpose();
+    if (dx) {
+      const RowMap<T> w(p_, out_, in_);
+      dx->noalias() = dy * w;
+    }
+  }
+
+ private:
+  int in_, out_;
+  T* p_ = nullptr;
+  T* g_ = nullptr;
+};
+
+// Convolution without padding, by im2col and one GEMM per sample: out(O, HoWo) = W(O, CKK) col(CKK, HoWo).
+template <class T>
+class Conv2d final : public Layer<T> {
+ public:
+  Conv2d(Shape in, int out, int k, int s) : in_(in), o_(out), k_(k), s_(s) {
+    ho_ = (in.h - k) / s + 1;
+    wo_ = (in.w - k) / s + 1;
+    if (ho_ <= 0 || wo_ <= 0) throw std::invalid_argument("conv2d: kernel larger than its input");
+    col_.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, static_cast<Eigen::Index>(ho_) * wo_);
+    dcol_.resizeLike(col_);
+  }
+  std::string name() const override {
+    return "conv2d(" + std::to_string(in_.c) + "->" + std::to_string(o_) + ", " + std::to_string(k_) + "x" +
+           std::to_string(k_) + "/" + std::to_string(s_) + ")";
+  }
+  Shape output_shape() const override { return {o_, ho_, wo_}; }
+  std::size_t num_params() const override { return wsize() + o_; }
+  void bind(T* p, T* g) override { p_ = p, g_ = g; }
+  void init(InitKind kind, double gain, std::mt19937_64& rng) override {
+    const int fan_in = in_.c * k_ * k_;
+    if (kind == InitKind::kOrthogonal) {
+      orthogonal(p_, o_, fan_in, gain, rng);
+      for (int i = 0; i < o_; ++i) p_[wsize() + i] = 0;
+    } else {
+      torch_default(p_, wsize(), p_ + wsize(), o_, fan_in, rng);
+    }
+  }
+  void forward(const Mat<T>& x, Mat<T>& y) override {
+    const RowMap<T> w(p_, o_, in_.c * k_ * k_);
+    const VecMap<T> b(p_ + wsize(), o_);
+    for (Eigen::Index n = 0; n < x.rows(); ++n) {
+      im2col(x.row(n).data());
+      RowMap<T> out(y.row(n).data(), o_, ho_ * wo_);
+      out.noalias() = w * col_;
+      out.colwise() += b;
+    }
+  }
+  void backward(const Mat<T>& x, const Mat<T>&, const Mat<T>& dy, Mat<T>* dx) override {
+    const RowMap<T> w(p_, o_, in_.c * k_ * k_);
+    RowMap<T> gw(g_, o_, in_.c * k_ * k_);
+    VecMap<T> gb(g_ + wsize(), o_);
+    for (Eigen::Index n = 0; n < x.rows(); ++n) {
+      const Eigen::Map<const Mat<T>> d(dy.row(n).data(), o_, ho_ * wo_);
+      im2col(x.row(n).data());  // recomputed rather than kept: it is cheap next to the GEMMs
+      gw.noalias() += d * col_.transpose();
+      gb += d.rowwise().sum();
+      if (dx) {
+        dcol_.noalias() = w.transpose() * d;
+        col2im(dx->row(n).data());
+      }
+    }
+  }
+
+ private:
+  std::size_t wsize() const { return static_cast<std::size_t>(o_) * in_.c * k_ * k_; }
+  void im2col(const T* img) {
+    for (int c = 0; c < in_.c; ++c)
+      for (int ky = 0; ky < k_; ++ky)
+        for (int kx = 0; kx < k_; ++kx) {
+          T* dst = col_.row((c * k_ + ky) * k_ + kx).data();
+          for (int oy = 0; oy < ho_; ++oy) {
+            const T* src = img + (static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * in_.w + kx;
+            for (int ox = 0; ox < wo_; ++ox) dst[oy * wo_ + ox] = src[ox * s_];
+          }
+        }
+  }
+  void col2im(T* img) {
+    std::fill(img, img + in_.size(), T(0));
+    for (int c = 0; c < in_.c; ++c)
+      for (int ky = 0; ky < k_; ++ky)
+        for (int kx = 0; kx < k_; ++kx) {
+          const T* src = dcol_.row((c * k_ + ky) * k_ + kx).data();
+          for (int oy = 0; oy < ho_; ++oy) {
+            T* dst = img + (static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * in_.w + kx;
+            for (int ox = 0; ox < wo_; ++ox) dst[ox * s_] += src[oy * wo_ + ox];
+          }
+        }
+  }
+
+  Shape in_;
+  int o_, k_, s_, ho_, wo_;
+  T* p_ = nullptr;
+  T* g_ = nullptr;
+  Mat<T> col_, dcol_;
+};
+
+template <class T>
+class Activation final : public Layer<T> {
+ public:
+  Activation(Shape in, std::string kind) : in_(in), kind_(std::move(kind)) {
+    if (kind_ != "relu" && kind_ != "tanh" && kind_ != "elu" && kind_ != "gelu")
+      throw std::invalid_argument("unknown activation '" + kind_ + "'; use relu, tanh, elu or gelu");
+  }
+  std::string name() const override { return kind_; }
+  Shape output_shape() const override { return in_; }
+  bool has_kinks() const override { return kind_ == "relu"; }
+  void forward(const Mat<T>& x, Mat<T>& y) override {
+    if (kind_ == "relu") y = x.cwiseMax(T(0));
+    else if (kind_ == "tanh") y = x.array().tanh().matrix();
+    else if (kind_ == "elu") y = x.unaryExpr([](T v) { return v > 0 ? v : std::expm1(v); });
+    else y = x.unaryExpr([](T v) { return gelu(v); });
+  }
+  void backward(const Mat<T>& x, const Mat<T>& y, const Mat<T>& dy, Mat<T>* dx) override {
+    if (!dx) return;
+    if (kind_ == "relu") *dx = (x.array() > T(0)).select(dy, T(0));
+    else if (kind_ == "tanh") *dx = (dy.array() * (T(1) - y.array().square())).matrix();
+    else if (kind_ == "elu") *dx = (x.array() > T(0)).select(dy, (dy.array() * (y.array() + T(1))).matrix());
+    else *dx = (dy.array() * x.unaryExpr([](T v) { return gelu_grad(v); }).array()).matrix();
+  }
+
+ private:
+  static T gelu(T v) {
+    const T c = T(0.7978845608028654), u = c * (v + T(0.044715) * v * v * v);
+    return T(0.5) * v * (T(1) + std::tanh(u));
+  }
+  static T gelu_grad(T v) {
+    const T c = T(0.7978845608028654), u = c * (v + T(0.044715) * v * v * v);
+    const T t = std::tanh(u);
+    return T(0.5) * (T(1) + t) + T(0.5) * v * (T(1) - t * t) * c * (T(1) + T(3 * 0.044715) * v * v);
+  }
+  Shape in_;
+  std::string kind_;
+};
+
+}  // namespace
+
+template <class T>
+std::unique_ptr<Layer<T>> make_linear(Shape in, int out) {
+  return std::make_unique<Linear<T>>(in, out);
+}
+template <class T>
+std::unique_ptr<Layer<T>> make_conv2d(Shape in, int out_channels, int kernel, int stride) {
+  return std::make_unique<Conv2d<T>>(in, out_channels, kernel, stride);
+}
+template <class T>
+std::unique_ptr<Layer<T>> make_activation(Shape in, const std::string& kind) {
+  return std::make_unique<Activation<T>>(in, kind);
+}
+
+template std::unique_ptr<Layer<float>> make_linear<float>(Shape, int);
+template std::unique_ptr<Layer<double>> make_linear<double>(Shape, int);
+template std::unique_ptr<Layer<float>> make_conv2d<float>(Shape, int, int, int);
+template std::unique_ptr<Layer<double>> make_conv2d<double>(Shape, int, int, int);
+template std::unique_ptr<Layer<float>> make_activation<float>(Shape, const std::string&);
+template std::unique_ptr<Layer<double>> make_activation<double>(Shape, const std::string&);
+
+}  // namespace kerb::nn

@@ -1,0 +1,53 @@
+#pragma once
+// Layers over batched tensors: a batch is a row-major (batch, C*H*W) Eigen matrix, each row one
+// sample in CHW order (NCHW overall). A layer owns no parameter memory: the network binds it to
+// slices of one contiguous parameter buffer and one gradient buffer, so an optimizer is a flat loop.
+// Layers are templated on the scalar so the gradient check can run the same code in double.
+#include <cstddef>
+#include <memory>
+#include <random>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace kerb::nn {
+
+template <class T>
+using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct Shape {
+  int c = 1, h = 1, w = 1;
+  int size() const { return c * h * w; }
+  bool operator==(const Shape&) const = default;
+};
+
+enum class InitKind { kOrthogonal, kTorchDefault };
+
+template <class T>
+class Layer {
+ public:
+  virtual ~Layer() = default;
+  virtual std::string name() const = 0;
+  virtual Shape output_shape() const = 0;
+  virtual std::size_t num_params() const { return 0; }
+  // params/grads point at num_params() values inside the network's buffers.
+  virtual void bind(T* params, T* grads) { (void)params, (void)grads; }
+  virtual void init(InitKind kind, double gain, std::mt19937_64& rng) { (void)kind, (void)gain, (void)rng; }
+  // y = f(x); y is resized by the caller to (batch, output_shape().size()).
+  virtual void forward(const Mat<T>& x, Mat<T>& y) = 0;
+  // Given x, y = f(x) and dL/dy: accumulates dL/dparams into the bound gradients and, when dx is
+  // not null, writes dL/dx.
+  virtual void backward(const Mat<T>& x, const Mat<T>& y, const Mat<T>& dy, Mat<T>* dx) = 0;
+  // Whether dy/dx has kinks (ReLU): the gradient check skips coordinates that straddle one.
+  virtual bool has_kinks() const { return false; }
+};
+
+template <class T>
+std::unique_ptr<Layer<T>> make_linear(Shape in, int out);
+template <class T>
+std::unique_ptr<Layer<T>> make_conv2d(Shape in, int out_channels, int kernel, int stride);
+// "relu", "tanh", "elu", "gelu" (tanh approximation); shape-preserving.
+template <class T>
+std::unique_ptr<Layer<T>> make_activation(Shape in, const std::string& kind);
+
+}  // namespace kerb::nn

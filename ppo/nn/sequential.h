@@ -1,0 +1,65 @@
+#pragma once
+// A network: layers in order, with all their parameters in one contiguous buffer and all gradients
+// in another. forward() keeps every activation (backward needs them); buffers are sized on the
+// first call for a batch size and reused afterwards, so repeated calls allocate nothing.
+// Flatten is implicit: a batch is already (batch, C*H*W), and Linear reads any input shape flat.
+#include <memory>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ppo/nn/layers.h"
+
+namespace kerb::nn {
+
+template <class T>
+class Sequential {
+ public:
+  explicit Sequential(Shape input) : input_(input), shape_(input) {}
+
+  Sequential& conv2d(int out_channels, int kernel, int stride);
+  Sequential& linear(int out);
+  Sequential& activation(const std::string& kind);
+  // Binds every layer to the flat buffers; call after the last layer is added.
+  void finalize();
+
+  // Orthogonal with `gain` for every layer but the last, which gets `last_gain` (PPO: sqrt(2) for
+  // the trunk, 0.01 for a policy head, 1 for a value head); or PyTorch's default init.
+  void init(InitKind kind, double gain, double last_gain, std::uint64_t seed);
+
+  const Mat<T>& forward(const Mat<T>& x);  // returns the output activation
+  // dL/d(output) -> accumulates into grads(); returns dL/d(input) when want_dx.
+  const Mat<T>& backward(const Mat<T>& dy, bool want_dx = false);
+  void zero_grad();
+
+  std::span<T> params() { return params_; }
+  std::span<T> grads() { return grads_; }
+  std::span<const T> params() const { return params_; }
+  Shape input_shape() const { return input_; }
+  Shape output_shape() const { return shape_; }
+  std::size_t num_layers() const { return layers_.size(); }
+  const Layer<T>& layer(std::size_t i) const { return *layers_[i]; }
+  bool has_kinks() const;
+  std::string describe() const;
+
+ private:
+  Sequential& add(std::unique_ptr<Layer<T>> l);
+  Shape input_, shape_;
+  std::vector<std::unique_ptr<Layer<T>>> layers_;
+  std::vector<T> params_, grads_;
+  const Mat<T>* input_act_ = nullptr;
+  std::vector<Mat<T>> acts_;   // acts_[i] = output of layer i
+  std::vector<Mat<T>> deltas_;  // gradient w.r.t. each layer's input
+  bool finalized_ = false;
+};
+
+// The Nature DQN trunk: conv 32 8x8/4, 64 4x4/2, 64 3x3/1, linear `hidden`, ReLU throughout.
+// width_scale multiplies the channel counts (0.5 smaller, 2 larger variants).
+template <class T>
+Sequential<T> nature_cnn(Shape input, int hidden = 512, double width_scale = 1.0);
+// An MLP: linear+activation per hidden size, then a linear output layer.
+template <class T>
+Sequential<T> mlp(int in, const std::vector<int>& hidden, int out, const std::string& act = "tanh");
+
+}  // namespace kerb::nn
