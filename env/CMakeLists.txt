@@ -9,6 +9,7 @@ add_library(kerb_env
   car_racing.cpp
   pure_pursuit.cpp
   file_io.cpp
+  wrappers.cpp
 )
 target_include_directories(kerb_env PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_env

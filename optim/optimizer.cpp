@@ -8,17 +8,15 @@
 #include <stdexcept>
 #include <vector>
 
+#include "optim/checksum.h"
+
 namespace kerb::optim {
 namespace {
 
+using kerb::fnv1a;
+
 constexpr char kMagic[8] = {'K', 'E', 'R', 'B', 'O', 'P', 'T', '1'};
 constexpr std::uint32_t kVersion = 1;
-
-std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
 
 template <class T>
 void put(std::ostream& out, const T& v, std::uint64_t& h) {

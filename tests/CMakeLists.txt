@@ -24,6 +24,6 @@ add_executable(kerb_optim_tests
 target_link_libraries(kerb_optim_tests PRIVATE kerb_optim kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_optim_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(kerb_nn_tests unit/nn/test_layers.cpp)
+add_executable(kerb_nn_tests unit/nn/test_layers.cpp unit/nn/test_weights.cpp)
 target_link_libraries(kerb_nn_tests PRIVATE kerb_nn kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_nn_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -81,16 +81,17 @@ class Linear final : public Layer<T> {
   T* g_ = nullptr;
 };
 
-// Convolution without padding, by im2col and one GEMM per sample: out(O, HoWo) = W(O, CKK) col(CKK, HoWo).
+// Convolution without padding, by im2col: samples are processed in chunks so each chunk is one
+// large GEMM, out(O, chunk*HoWo) = W(O, CKK) col(CKK, chunk*HoWo), which runs near GEMM speed where
+// one GEMM per sample (HoWo = 49..400 columns) would not.
 template <class T>
 class Conv2d final : public Layer<T> {
  public:
+  static constexpr int kChunk = 16;
   Conv2d(Shape in, int out, int k, int s) : in_(in), o_(out), k_(k), s_(s) {
     ho_ = (in.h - k) / s + 1;
     wo_ = (in.w - k) / s + 1;
     if (ho_ <= 0 || wo_ <= 0) throw std::invalid_argument("conv2d: kernel larger than its input");
-    col_.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, static_cast<Eigen::Index>(ho_) * wo_);
-    dcol_.resizeLike(col_);
   }
   std::string name() const override {
     return "conv2d(" + std::to_string(in_.c) + "->" + std::to_string(o_) + ", " + std::to_string(k_) + "x" +
@@ -111,48 +112,68 @@ class Conv2d final : public Layer<T> {
   void forward(const Mat<T>& x, Mat<T>& y) override {
     const RowMap<T> w(p_, o_, in_.c * k_ * k_);
     const VecMap<T> b(p_ + wsize(), o_);
-    for (Eigen::Index n = 0; n < x.rows(); ++n) {
-      im2col(x.row(n).data());
-      RowMap<T> out(y.row(n).data(), o_, ho_ * wo_);
-      out.noalias() = w * col_;
-      out.colwise() += b;
+    const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
+    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
+      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
+      prepare(m);
+      for (int j = 0; j < m; ++j) im2col(x.row(n0 + j).data(), j);
+      out_.noalias() = w * col_;
+      for (int j = 0; j < m; ++j) {
+        RowMap<T> yo(y.row(n0 + j).data(), o_, hw);
+        yo = out_.middleCols(j * hw, hw);
+        yo.colwise() += b;
+      }
     }
   }
   void backward(const Mat<T>& x, const Mat<T>&, const Mat<T>& dy, Mat<T>* dx) override {
     const RowMap<T> w(p_, o_, in_.c * k_ * k_);
     RowMap<T> gw(g_, o_, in_.c * k_ * k_);
     VecMap<T> gb(g_ + wsize(), o_);
-    for (Eigen::Index n = 0; n < x.rows(); ++n) {
-      const Eigen::Map<const Mat<T>> d(dy.row(n).data(), o_, ho_ * wo_);
-      im2col(x.row(n).data());  // recomputed rather than kept: it is cheap next to the GEMMs
-      gw.noalias() += d * col_.transpose();
-      gb += d.rowwise().sum();
+    const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
+    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
+      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
+      prepare(m);
+      for (int j = 0; j < m; ++j) {
+        im2col(x.row(n0 + j).data(), j);  // recomputed rather than kept: cheap next to the GEMMs
+        out_.middleCols(j * hw, hw) = Eigen::Map<const Mat<T>>(dy.row(n0 + j).data(), o_, hw);
+      }
+      gw.noalias() += out_ * col_.transpose();
+      gb += out_.rowwise().sum();
       if (dx) {
-        dcol_.noalias() = w.transpose() * d;
-        col2im(dx->row(n).data());
+        dcol_.noalias() = w.transpose() * out_;
+        for (int j = 0; j < m; ++j) col2im(dx->row(n0 + j).data(), j);
       }
     }
   }
 
  private:
   std::size_t wsize() const { return static_cast<std::size_t>(o_) * in_.c * k_ * k_; }
-  void im2col(const T* img) {
+  void prepare(int m) {
+    const Eigen::Index cols = static_cast<Eigen::Index>(m) * ho_ * wo_;
+    col_.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, cols);  // no-op once sized
+    out_.resize(o_, cols);
+    dcol_.resize(col_.rows(), cols);
+  }
+  // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col_.
+  void im2col(const T* img, int j) {
+    const std::size_t off = static_cast<std::size_t>(j) * ho_ * wo_;
     for (int c = 0; c < in_.c; ++c)
       for (int ky = 0; ky < k_; ++ky)
         for (int kx = 0; kx < k_; ++kx) {
-          T* dst = col_.row((c * k_ + ky) * k_ + kx).data();
+          T* dst = col_.row((c * k_ + ky) * k_ + kx).data() + off;
           for (int oy = 0; oy < ho_; ++oy) {
             const T* src = img + (static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * in_.w + kx;
             for (int ox = 0; ox < wo_; ++ox) dst[oy * wo_ + ox] = src[ox * s_];
           }
         }
   }
-  void col2im(T* img) {
+  void col2im(T* img, int j) {
+    const std::size_t off = static_cast<std::size_t>(j) * ho_ * wo_;
     std::fill(img, img + in_.size(), T(0));
     for (int c = 0; c < in_.c; ++c)
       for (int ky = 0; ky < k_; ++ky)
         for (int kx = 0; kx < k_; ++kx) {
-          const T* src = dcol_.row((c * k_ + ky) * k_ + kx).data();
+          const T* src = dcol_.row((c * k_ + ky) * k_ + kx).data() + off;
           for (int oy = 0; oy < ho_; ++oy) {
             T* dst = img + (static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * in_.w + kx;
             for (int ox = 0; ox < wo_; ++ox) dst[ox * s_] += src[oy * wo_ + ox];
@@ -164,7 +185,7 @@ class Conv2d final : public Layer<T> {
   int o_, k_, s_, ho_, wo_;
   T* p_ = nullptr;
   T* g_ = nullptr;
-  Mat<T> col_, dcol_;
+  Mat<T> col_, out_, dcol_;
 };
 
 template <class T>

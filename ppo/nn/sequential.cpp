@@ -56,6 +56,17 @@ const Mat<T>& Sequential<T>::forward(const Mat<T>& x) {
   if (x.cols() != input_.size())
     throw std::invalid_argument("Sequential: input has " + std::to_string(x.cols()) + " features, expected " +
                                 std::to_string(input_.size()));
+  if (!training_) {
+    input_act_ = nullptr;
+    const Mat<T>* in = &x;
+    for (std::size_t i = 0; i < layers_.size(); ++i) {
+      Mat<T>& out = scratch_[i % 2];
+      out.resize(x.rows(), layers_[i]->output_shape().size());
+      layers_[i]->forward(*in, out);
+      in = &out;
+    }
+    return *in;
+  }
   input_act_ = &x;
   const Mat<T>* in = &x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
@@ -68,6 +79,7 @@ const Mat<T>& Sequential<T>::forward(const Mat<T>& x) {
 
 template <class T>
 const Mat<T>& Sequential<T>::backward(const Mat<T>& dy, bool want_dx) {
+  if (!training_) throw std::logic_error("Sequential: backward() in inference mode; call set_training(true)");
   if (!input_act_) throw std::logic_error("Sequential: backward() needs a forward() first");
   const Mat<T>* d = &dy;
   for (std::size_t i = layers_.size(); i-- > 0;) {

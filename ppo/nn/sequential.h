@@ -3,6 +3,7 @@
 // in another. forward() keeps every activation (backward needs them); buffers are sized on the
 // first call for a batch size and reused afterwards, so repeated calls allocate nothing.
 // Flatten is implicit: a batch is already (batch, C*H*W), and Linear reads any input shape flat.
+#include <array>
 #include <memory>
 #include <random>
 #include <span>
@@ -29,6 +30,10 @@ class Sequential {
   void init(InitKind kind, double gain, double last_gain, std::uint64_t seed);
 
   const Mat<T>& forward(const Mat<T>& x);  // returns the output activation
+  // Training mode (the default) keeps every activation for backward(); inference mode keeps none,
+  // reusing two scratch buffers, and backward() is refused.
+  void set_training(bool training) { training_ = training; }
+  bool training() const { return training_; }
   // dL/d(output) -> accumulates into grads(); returns dL/d(input) when want_dx.
   const Mat<T>& backward(const Mat<T>& dy, bool want_dx = false);
   void zero_grad();
@@ -51,7 +56,9 @@ class Sequential {
   const Mat<T>* input_act_ = nullptr;
   std::vector<Mat<T>> acts_;   // acts_[i] = output of layer i
   std::vector<Mat<T>> deltas_;  // gradient w.r.t. each layer's input
+  std::array<Mat<T>, 2> scratch_;  // inference ping-pong buffers
   bool finalized_ = false;
+  bool training_ = true;
 };
 
 // The Nature DQN trunk: conv 32 8x8/4, 64 4x4/2, 64 3x3/1, linear `hidden`, ReLU throughout.

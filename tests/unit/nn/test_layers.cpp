@@ -100,3 +100,20 @@ TEST(Init, TorchDefaultIsUniformInOneOverSqrtFanIn) {
   EXPECT_LE(mx, 0.1);
   EXPECT_GT(mx, 0.09);
 }
+
+TEST(Networks, InferenceModeGivesTheSameOutputAndRefusesBackward) {
+  auto net = nature_cnn<float>(Shape{4, 84, 84}, 64, 0.5);
+  net.init(InitKind::kOrthogonal, std::sqrt(2.0), 1.0, 4);
+  const Mat<float> x = Mat<float>::Random(5, 4 * 84 * 84);
+  const Mat<float> train_out = net.forward(x);
+  net.set_training(false);
+  const Mat<float> infer_out = net.forward(x);
+  EXPECT_EQ((train_out - infer_out).cwiseAbs().maxCoeff(), 0.f);
+  EXPECT_THROW(net.backward(Mat<float>::Zero(5, 64)), std::logic_error);
+  // A batch of 20 spans two conv chunks of 16: each sample's output must not depend on its batch.
+  net.set_training(true);
+  const Mat<float> big = Mat<float>::Random(20, 4 * 84 * 84);
+  const Mat<float> all = net.forward(big);
+  const Mat<float> last = net.forward(big.bottomRows(1));
+  EXPECT_LT((all.bottomRows(1) - last).cwiseAbs().maxCoeff(), 1e-5f);
+}
