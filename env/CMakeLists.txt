@@ -10,10 +10,13 @@ add_library(kerb_env
   pure_pursuit.cpp
   file_io.cpp
   wrappers.cpp
+  carracing_agent_env.cpp
+  pendulum.cpp
+  vector_env.cpp
 )
 target_include_directories(kerb_env PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_env
-  PUBLIC box2d::box2d opencv_core
+  PUBLIC box2d::box2d opencv_core Threads::Threads
   PRIVATE kerb_flags opencv_imgproc nlohmann_json::nlohmann_json)
 # numpy does not fuse multiply-add; neither may we, or tracks stop matching Gymnasium's.
 set_source_files_properties(numpy_rng.cpp track.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

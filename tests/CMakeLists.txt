@@ -9,6 +9,9 @@ add_executable(kerb_env_tests
   unit/env/test_raster.cpp
   unit/env/test_render.cpp
   unit/env/test_cli.cpp
+  unit/env/test_wrappers.cpp
+  unit/env/test_pendulum.cpp
+  unit/env/test_vector_env.cpp
 )
 target_link_libraries(kerb_env_tests PRIVATE kerb_env kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json
   opencv_imgcodecs opencv_imgproc)

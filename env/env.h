@@ -1,0 +1,57 @@
+#pragma once
+// What a learner sees of any env: a spec (observation shape and type, action space), reset into a
+// caller-owned observation buffer, step from a float action, and the episode statistics of
+// Gymnasium's RecordEpisodeStatistics (true return, length, lap_finished) when an episode ends.
+// CarRacing (through the pixel pipeline) and Pendulum both implement it, so PPO and the vector env
+// know nothing about either.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace kerb::env {
+
+enum class ObsType { kU8, kF32 };
+
+struct EnvSpec {
+  std::string name;
+  std::vector<int> obs_shape;  // e.g. {4, 84, 84} or {3}
+  ObsType obs_type = ObsType::kF32;
+  int action_dim = 0;          // continuous action size; 0 for a discrete env
+  std::vector<float> action_low, action_high;
+  int num_actions = 0;         // discrete action count; 0 for a continuous env
+  int max_episode_steps = 0;   // agent steps, for information
+
+  std::size_t obs_size() const {
+    std::size_t n = 1;
+    for (int d : obs_shape) n *= static_cast<std::size_t>(d);
+    return n;
+  }
+  std::size_t obs_bytes() const { return obs_size() * (obs_type == ObsType::kU8 ? 1 : 4); }
+  bool discrete() const { return num_actions > 0; }
+};
+
+struct EnvStep {
+  double reward = 0;       // what the learner is trained on (training aids apply here only)
+  double true_reward = 0;  // the env's own reward
+  bool terminated = false;
+  bool truncated = false;
+  // Set on the step that ends an episode (RecordEpisodeStatistics): true reward over every frame.
+  bool episode_done = false;
+  double episode_return = 0;
+  int episode_length = 0;  // agent steps
+  std::optional<bool> lap_finished;
+  int tiles_visited = 0;
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual const EnvSpec& spec() const = 0;
+  // obs points at spec().obs_bytes() bytes. seed: reseed (nullopt continues the env's stream).
+  virtual void reset(std::optional<std::uint64_t> seed, void* obs) = 0;
+  // action: action_dim floats, or one float holding the discrete index. Throws on NaN/Inf.
+  virtual EnvStep step(const float* action, void* obs) = 0;
+};
+
+}  // namespace kerb::env

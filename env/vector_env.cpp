@@ -1,0 +1,102 @@
+#include "env/vector_env.h"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace kerb::env {
+
+VectorEnv::VectorEnv(int num_envs, const Factory& make, int threads) : n_(num_envs), threads_(threads) {
+  if (n_ < 1) throw std::invalid_argument("num_envs must be >= 1, got " + std::to_string(n_));
+  if (threads_ < 1) throw std::invalid_argument("threads must be >= 1, got " + std::to_string(threads_));
+  threads_ = std::min(threads_, n_);
+  for (int i = 0; i < n_; ++i) envs_.push_back(make(i));
+  const EnvSpec& s = spec();
+  obs_.assign(s.obs_bytes() * n_, 0);
+  final_obs_.assign(s.obs_bytes() * n_, 0);
+  results_.resize(n_);
+  action_width_ = s.discrete() ? 1 : static_cast<std::size_t>(s.action_dim);
+  for (int t = 1; t < threads_; ++t) pool_.emplace_back([this, t] { worker(t); });
+}
+
+VectorEnv::~VectorEnv() {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    stop_ = true;
+  }
+  start_cv_.notify_all();
+  for (auto& th : pool_) th.join();
+}
+
+// Env i always runs on thread i % threads_; the calling thread is thread 0.
+void VectorEnv::worker(int t) {
+  long seen = 0;
+  while (true) {
+    const std::function<void(int)>* job;
+    {
+      std::unique_lock<std::mutex> lk(mu_);
+      start_cv_.wait(lk, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+      job = job_;
+    }
+    try {
+      for (int i = t; i < n_; i += threads_) (*job)(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (!error_) error_ = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (--pending_ == 0) done_cv_.notify_one();
+    }
+  }
+}
+
+void VectorEnv::run(const std::function<void(int)>& job) {
+  if (threads_ > 1) {
+    std::lock_guard<std::mutex> lk(mu_);
+    job_ = &job;
+    pending_ = threads_ - 1;
+    error_ = nullptr;
+    ++generation_;
+  }
+  start_cv_.notify_all();
+  std::exception_ptr mine;
+  try {
+    for (int i = 0; i < n_; i += threads_) job(i);
+  } catch (...) {
+    mine = std::current_exception();
+  }
+  if (threads_ > 1) {
+    std::unique_lock<std::mutex> lk(mu_);
+    done_cv_.wait(lk, [&] { return pending_ == 0; });
+    if (!mine) mine = error_;
+  }
+  if (mine) std::rethrow_exception(mine);
+}
+
+void VectorEnv::reset(std::uint64_t seed) {
+  const std::size_t ob = spec().obs_bytes();
+  const std::function<void(int)> job = [&](int i) {
+    envs_[i]->reset(seed + static_cast<std::uint64_t>(i), obs_.data() + i * ob);
+    results_[i] = EnvStep{};
+  };
+  run(job);
+}
+
+void VectorEnv::step(const float* actions) {
+  const std::size_t ob = spec().obs_bytes();
+  actions_ = actions;
+  const std::function<void(int)> job = [&](int i) {
+    std::uint8_t* o = obs_.data() + i * ob;
+    EnvStep r = envs_[i]->step(actions_ + i * action_width_, o);
+    if (r.terminated || r.truncated) {
+      std::memcpy(final_obs_.data() + i * ob, o, ob);
+      envs_[i]->reset(std::nullopt, o);
+    }
+    results_[i] = r;
+  };
+  run(job);
+}
+
+}  // namespace kerb::env

@@ -1,0 +1,73 @@
+// VectorEnv: determinism across thread counts, auto-reset, the final observation kept.
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "env/carracing_agent_env.h"
+#include "env/pendulum.h"
+#include "env/vector_env.h"
+
+using namespace kerb::env;
+
+namespace {
+std::vector<std::uint8_t> run_carracing(int threads, int steps) {
+  VectorEnv v(4, [](int) { return std::make_unique<CarRacingEnv>(); }, threads);
+  v.reset(10);
+  std::vector<float> act(4 * 3);
+  std::vector<std::uint8_t> trace;
+  for (int t = 0; t < steps; ++t) {
+    for (int i = 0; i < 4; ++i) act[3 * i] = 0.3f * static_cast<float>(i - 1), act[3 * i + 1] = 0.6f;
+    v.step(act.data());
+    trace.insert(trace.end(), v.obs(), v.obs() + 4 * v.spec().obs_bytes());
+  }
+  return trace;
+}
+}  // namespace
+
+TEST(VectorEnv, SameResultsForOneAndTwoThreads) {
+  EXPECT_EQ(run_carracing(1, 12), run_carracing(2, 12));
+}
+
+TEST(VectorEnv, SeedsArePerEnvAndMatchASingleEnv) {
+  VectorEnv v(3, [](int) { return std::make_unique<CarRacingEnv>(); }, 2);
+  v.reset(7);
+  CarRacingEnv single;
+  std::vector<std::uint8_t> o(single.spec().obs_bytes());
+  single.reset(9, o.data());  // env 2 of the vector gets seed 7 + 2
+  EXPECT_EQ(std::memcmp(o.data(), v.obs() + 2 * o.size(), o.size()), 0);
+  EXPECT_NE(std::memcmp(v.obs(), v.obs() + o.size(), o.size()), 0);
+}
+
+TEST(VectorEnv, AutoResetKeepsTheFinalObservationAndStatistics) {
+  VectorEnv v(2, [](int) { return std::make_unique<Pendulum>(200); }, 2);
+  v.reset(0);
+  Pendulum ref;
+  float ro[3];
+  ref.reset(1, ro);  // env 1
+  std::vector<float> act = {0.5f, -0.5f};
+  for (int t = 0; t < 200; ++t) {
+    v.step(act.data());
+    const float u = -0.5f;
+    const EnvStep r = ref.step(&u, ro);
+    if (t < 199) {
+      ASSERT_FALSE(v.results()[1].truncated);
+    } else {
+      ASSERT_TRUE(v.results()[1].truncated);
+      EXPECT_TRUE(v.results()[1].episode_done);
+      EXPECT_NEAR(v.results()[1].episode_return, r.episode_return, 1e-9);
+      // The final observation is the pre-reset one; obs() already holds the next episode's first.
+      EXPECT_EQ(std::memcmp(v.final_obs(1), ro, sizeof ro), 0);
+      EXPECT_NE(std::memcmp(v.obs() + 12, ro, sizeof ro), 0);
+    }
+  }
+  // The next episode continues env 1's own stream (Gymnasium's reset() without a seed).
+  ref.reset(std::nullopt, ro);
+  EXPECT_EQ(std::memcmp(v.obs() + 12, ro, sizeof ro), 0);
+}
+
+TEST(VectorEnv, ErrorsInWorkersReachTheCaller) {
+  VectorEnv v(2, [](int) { return std::make_unique<Pendulum>(); }, 2);
+  v.reset(0);
+  std::vector<float> act = {0.f, NAN};
+  EXPECT_THROW(v.step(act.data()), std::invalid_argument);
+}

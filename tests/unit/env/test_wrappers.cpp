@@ -1,0 +1,158 @@
+// The observation pipeline, one wrapper at a time, and the whole of it.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "env/carracing_agent_env.h"
+#include "env/wrappers.h"
+
+using namespace kerb::env;
+
+namespace {
+std::unique_ptr<FrameEnv> base(CarRacingConfig c = {}) { return std::make_unique<CarRacingFrames>(c); }
+}  // namespace
+
+TEST(SkipZoom, ResetReturnsTheFrameAfterTheZoomFrames) {
+  SkipZoom z(base(), 50);
+  const cv::Mat f = z.reset(0).clone();
+  CarRacing ref;
+  ref.reset(0);
+  double r = 0;
+  for (int i = 0; i < 50; ++i) r += ref.step(Action{}).reward;
+  EXPECT_EQ(cv::norm(f, ref.observation(), cv::NORM_L1), 0.0);
+  EXPECT_NEAR(z.reset_reward(), r, 1e-12);  // 2000/N - 5.0 for seed 0
+  EXPECT_NEAR(z.reset_reward(), 2000.0 / 319 - 0.1 * 50, 1e-9);
+  EXPECT_THROW(SkipZoom(base(), -1), std::invalid_argument);
+}
+
+TEST(FrameSkip, SumsRewardsAndRendersTheLastFrame) {
+  FrameSkip fs(base(), 4);
+  fs.reset(0);
+  CarRacing ref;
+  ref.reset(0);
+  for (int step = 0; step < 30; ++step) {
+    const Action a{0.1 * std::sin(step), 0.8, 0.0};
+    const StepResult r = fs.step(a, true);
+    double sum = 0;
+    for (int k = 0; k < 4; ++k) sum += ref.step(a).reward;
+    ASSERT_NEAR(r.reward, sum, 1e-12) << "agent step " << step;
+    ASSERT_EQ(fs.frames_last_step(), 4);
+  }
+  EXPECT_EQ(cv::norm(fs.frame(), ref.observation(), cv::NORM_L1), 0.0);
+}
+
+TEST(FrameSkip, StopsEarlyOnTerminationInsideASkip) {
+  // Script D leaves the playfield on frame 310 (index 309); with skip 4 from reset that is agent
+  // step 77 (frames 308..311), which must stop after 2 frames with the -100.
+  FrameSkip fs(base(), 4);
+  fs.reset(0);
+  StepResult r;
+  int agent_steps = 0;
+  do {
+    r = fs.step(Action{0, static_cast<float>(0.3), 0}, true);
+    ++agent_steps;
+  } while (!r.terminated && agent_steps < 200);
+  ASSERT_TRUE(r.terminated);
+  EXPECT_EQ(agent_steps, 78);
+  EXPECT_EQ(fs.frames_last_step(), 2);
+  EXPECT_NEAR(r.reward, -100 + -0.1, 1e-9);  // frame 308's -0.1, then the -100 replacing frame 309's
+  // The frame shown is the one where the episode ended.
+  CarRacing ref;
+  ref.reset(0);
+  for (int i = 0; i < 310; ++i) ref.step(Action{0, static_cast<float>(0.3), 0});
+  EXPECT_EQ(cv::norm(fs.frame(), ref.observation(), cv::NORM_L1), 0.0);
+}
+
+TEST(GrayResize, LuminanceAndBothLayouts) {
+  GrayResize crop(base(), GrayLayout::kCrop);
+  const cv::Mat g = crop.reset(0).clone();
+  CarRacing ref;
+  const cv::Mat& rgb = ref.reset(0);
+  ASSERT_EQ(g.rows, 84);
+  ASSERT_EQ(g.cols, 84);
+  ASSERT_EQ(g.type(), CV_8UC1);
+  for (int y = 0; y < 84; y += 7)
+    for (int x = 0; x < 84; x += 7) {
+      const cv::Vec3b p = rgb.at<cv::Vec3b>(y, x + 6);
+      const double lum = 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+      ASSERT_NEAR(g.at<std::uint8_t>(y, x), lum, 0.6) << x << "," << y;
+    }
+  // Grass (102, 204, 102) -> 0.299*102 + 0.587*204 + 0.114*102 = 162.5
+  GrayResize full(base(), GrayLayout::kResize, true);
+  const cv::Mat f = full.reset(0);
+  ASSERT_EQ(f.type(), CV_32FC1);
+  double mx = 0;
+  cv::minMaxLoc(f, nullptr, &mx);
+  EXPECT_LE(mx, 1.0);
+  // The bar is kept in this layout: the bottom rows are black.
+  EXPECT_LT(f.at<float>(83, 40), 0.05f);
+}
+
+TEST(FrameStack, ResetFillsAndStepsShiftOldestOut) {
+  auto gray = std::make_unique<GrayResize>(base());
+  FrameStack st(std::move(gray), 4);
+  const cv::Mat s0 = st.reset(0).clone();
+  ASSERT_EQ(s0.rows, 4);
+  ASSERT_EQ(s0.cols, 84 * 84);
+  for (int k = 1; k < 4; ++k) EXPECT_EQ(cv::norm(s0.row(0), s0.row(k), cv::NORM_L1), 0.0);
+  std::vector<cv::Mat> seen = {s0.row(3).clone()};
+  for (int i = 0; i < 5; ++i) {
+    st.step(Action{0.5, 1.0, 0}, true);
+    seen.push_back(st.frame().row(3).clone());
+  }
+  // After 5 steps: rows hold frames 2, 3, 4, 5 (oldest first).
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(cv::norm(st.frame().row(k), seen[2 + k], cv::NORM_L1), 0.0) << k;
+  EXPECT_GT(cv::norm(seen[1], seen[5], cv::NORM_L1), 0.0);
+}
+
+TEST(CarRacingEnv, PipelineShapesStatisticsAndTrueReward) {
+  CarRacingEnv env;
+  const EnvSpec& s = env.spec();
+  EXPECT_EQ(s.obs_shape, (std::vector<int>{4, 84, 84}));
+  EXPECT_EQ(s.obs_type, ObsType::kU8);
+  EXPECT_EQ(s.max_episode_steps, 238);  // (1000 - 50) / 4 rounded up
+  std::vector<std::uint8_t> obs(s.obs_bytes());
+  env.reset(0, obs.data());
+  const float a[3] = {0, 0, 0};
+  EnvStep r;
+  int steps = 0;
+  double sum = 0;
+  do {
+    r = env.step(a, obs.data());
+    sum += r.true_reward;
+    ++steps;
+  } while (!r.episode_done);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_EQ(steps, 238);
+  EXPECT_EQ(r.episode_length, 238);
+  // The do-nothing episode's true return counts every one of the 1000 frames: -93.7304 (Gymnasium).
+  EXPECT_NEAR(r.episode_return, -93.73040752350991, 1e-6);
+  EXPECT_NEAR(sum, r.episode_return - (2000.0 / 319 - 5.0), 1e-6);
+  const float nan_action[3] = {NAN, 0, 0};
+  EXPECT_THROW(env.step(nan_action, obs.data()), std::invalid_argument);
+}
+
+TEST(CarRacingEnv, TrainingAidsChangeOnlyTheLearnersReward) {
+  TrainingAids aids;
+  aids.no_progress_steps = 10;
+  aids.grass_penalty = 0.5;
+  CarRacingEnv env({}, aids), plain;
+  std::vector<std::uint8_t> o1(env.spec().obs_bytes()), o2(o1.size());
+  env.reset(0, o1.data());
+  plain.reset(0, o2.data());
+  const float a[3] = {0, 0, 0};
+  EnvStep r, p;
+  int steps = 0;
+  do {
+    r = env.step(a, o1.data());
+    p = plain.step(a, o2.data());
+    EXPECT_EQ(r.true_reward, p.true_reward);
+    ++steps;
+  } while (!r.episode_done);
+  // Standing still: the first step reports tiles 0 and 1 (the reset-step quirk) as new, then ten
+  // steps without a new tile end the episode.
+  EXPECT_EQ(steps, 11);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_FALSE(p.episode_done);
+}
