@@ -13,14 +13,15 @@ add_library(kerb_env
   carracing_agent_env.cpp
   pendulum.cpp
   vector_env.cpp
+  video.cpp
 )
 target_include_directories(kerb_env PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_env
   PUBLIC box2d::box2d opencv_core Threads::Threads
-  PRIVATE kerb_flags opencv_imgproc nlohmann_json::nlohmann_json)
+  PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json)
 # numpy does not fuse multiply-add; neither may we, or tracks stop matching Gymnasium's.
 set_source_files_properties(numpy_rng.cpp track.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 add_executable(carracing tools/carracing.cpp)
 target_link_libraries(carracing PRIVATE kerb_env kerb_flags CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-  opencv_imgcodecs opencv_imgproc)
+  opencv_imgcodecs opencv_imgproc opencv_highgui)

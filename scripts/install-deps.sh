@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git
   libbox2d-dev libeigen3-dev libopencv-dev libnlopt-cxx-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libgif-dev
 )
 missing=()
 for p in "${packages[@]}"; do

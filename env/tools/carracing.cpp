@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <random>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +19,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "env/car_racing.h"
+#include "env/carracing_agent_env.h"
+#include "env/vector_env.h"
+#include "env/video.h"
+#include <opencv2/highgui.hpp>
+#include <cstdlib>
 #include "env/file_io.h"
 #include "env/pure_pursuit.h"
 
@@ -155,6 +161,8 @@ int cmd_replay(std::uint64_t seed, const std::string& actions, bool discrete, co
   return 0;
 }
 
+using clock_type = std::chrono::steady_clock;
+
 // Drives the pure-pursuit car over several tracks. Each step is timed as physics, then its 96x96
 // frame is drawn and timed apart, so both figures come from the same states, interleaved (drift on
 // a shared machine hits both alike). Resets are timed apart too.
@@ -200,6 +208,129 @@ int cmd_bench(int steps) {
   return 0;
 }
 
+// A person drives with the arrow keys at 50 FPS. OpenCV reports key presses, not releases, so a
+// key acts for the frames its auto-repeat covers: hold it to keep steering or accelerating.
+int cmd_play(std::uint64_t seed, const std::string& record) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((!display || !*display) && (!wayland || !*wayland)) {
+    std::cerr << "carracing play: no display (DISPLAY is not set). Run it on a desktop, or under Xvfb:\n"
+                 "  xvfb-run build/env/carracing play\n";
+    return 2;
+  }
+  ke::CarRacing env;
+  env.reset(seed);
+  const std::string win = "Kerb CarRacing — arrows drive, r resets, q quits";
+  try {
+    cv::namedWindow(win, cv::WINDOW_AUTOSIZE);
+  } catch (const cv::Exception& e) {
+    std::cerr << "carracing play: cannot open a window: " << e.what() << "\n";
+    return 2;
+  }
+  std::unique_ptr<ke::VideoRecorder> rec;
+  if (!record.empty()) rec = std::make_unique<ke::VideoRecorder>(record, ke::kVideoW, ke::kVideoH, ke::kFps);
+  double total = 0;
+  int steps = 0;
+  auto next_frame = clock_type::now();
+  while (true) {
+    cv::Mat frame = env.render_frame();
+    if (rec) rec->add(frame);
+    cv::Mat bgr;
+    cv::cvtColor(frame, bgr, cv::COLOR_RGB2BGR);
+    cv::putText(bgr, fmt::format("score {:.1f}   lap time {:.2f} s", total, steps / 50.0), {10, 20},
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
+    cv::imshow(win, bgr);
+    next_frame += std::chrono::milliseconds(20);
+    const int wait = std::max(1, static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                      next_frame - clock_type::now()).count()));
+    const int key = cv::waitKeyEx(wait);
+    ke::Action a;
+    if (key == 'q' || key == 27) break;
+    if (key == 'r') {
+      env.reset(seed);
+      total = 0, steps = 0;
+      continue;
+    }
+    if (key == 65361 || key == 2424832) a.steer = -1.0;  // left (GTK, Windows codes)
+    if (key == 65363 || key == 2555904) a.steer = +1.0;  // right
+    if (key == 65362 || key == 2490368) a.gas = 1.0;     // up
+    if (key == 65364 || key == 2621440) a.brake = 0.8;   // down
+    const ke::StepResult r = env.step(a);
+    total += r.reward;
+    ++steps;
+    if (r.terminated || r.truncated) {
+      std::cout << fmt::format("episode over: score {:.1f} in {} steps ({:.2f} s), {} of {} tiles\n", total, steps,
+                               steps / 50.0, env.tile_visited_count(), env.track().size());
+      env.reset(++seed);
+      total = 0, steps = 0;
+    }
+  }
+  if (rec) rec->close();
+  return 0;
+}
+
+// Drives the scripted pure-pursuit car for one episode and records it (MP4 or GIF, 600x400).
+int cmd_record(std::uint64_t seed, const std::string& out, int max_steps) {
+  ke::CarRacingConfig cfg;
+  cfg.render_observation = false;
+  ke::CarRacing env(cfg);
+  env.reset(seed);
+  ke::VideoRecorder rec(out, ke::kVideoW, ke::kVideoH, ke::kFps);
+  double total = 0;
+  for (int i = 0; i < max_steps; ++i) {
+    const ke::StepResult r = env.step(ke::pure_pursuit_action(env));
+    total += r.reward;
+    rec.add(env.render_frame());
+    if (r.terminated || r.truncated) break;
+  }
+  rec.close();
+  std::cerr << fmt::format("wrote {} frames to {} (return {:.1f})\n", rec.frames(), out, total);
+  return 0;
+}
+
+// What the agent sees: the pipeline's stacked observations for a few agent steps, as one PNG.
+int cmd_sheet(std::uint64_t seed, const std::string& out, int steps) {
+  ke::CarRacingEnv env;
+  std::vector<std::uint8_t> obs(env.spec().obs_bytes());
+  env.reset(seed, obs.data());
+  std::vector<cv::Mat> rows;
+  auto snap = [&] { rows.push_back(cv::Mat(env.spec().obs_shape[0], 84 * 84, CV_8UC1, obs.data()).clone()); };
+  snap();
+  const float a[3] = {0.2f, 0.5f, 0.f};
+  for (int i = 0; i < steps; ++i) {
+    env.step(a, obs.data());
+    if (i % 5 == 4) snap();
+  }
+  ke::write_contact_sheet(out, rows, 84, 84, 2);
+  std::cerr << fmt::format("wrote {} ({} rows of {} stacked 84x84 frames)\n", out, rows.size(), env.spec().obs_shape[0]);
+  return 0;
+}
+
+// Agent steps/s through the full pipeline (skip zoom, frame skip 4, gray 84, stack 4) in a
+// VectorEnv, for each thread count and env count, on random-ish actions with auto-reset.
+int cmd_bench_vector(int steps) {
+  std::cout << "carracing bench-vector: agent steps/s through skip-zoom, frame skip 4, gray 84x84, stack 4\n";
+  for (int envs : {8, 16}) {
+    for (int threads : {1, 2}) {
+      ke::VectorEnv v(envs, [](int) { return std::make_unique<ke::CarRacingEnv>(); }, threads);
+      v.reset(0);
+      std::vector<float> act(3 * envs);
+      std::mt19937 gen(1);
+      std::uniform_real_distribution<float> steer(-1, 1), gas(0, 1);
+      const auto t0 = clock_type::now();
+      const int rounds = std::max(1, steps / envs);
+      for (int r = 0; r < rounds; ++r) {
+        for (int i = 0; i < envs; ++i) act[3 * i] = steer(gen), act[3 * i + 1] = gas(gen), act[3 * i + 2] = 0;
+        v.step(act.data());
+      }
+      const double s = std::chrono::duration<double>(clock_type::now() - t0).count();
+      std::cout << fmt::format("  {:2d} envs, {} thread(s): {:8.0f} agent steps/s ({:7.0f} frames/s)\n", envs, threads,
+                               rounds * envs / s, 4 * rounds * envs / s);
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,11 +356,38 @@ int main(int argc, char** argv) {
   int steps = 20000;
   bench->add_option("--steps", steps, "steps per measurement")->check(CLI::PositiveNumber);
 
+  auto* play = app.add_subcommand("play", "drive with the arrow keys in a window (50 FPS)");
+  std::string record;
+  play->add_option("--seed", seed, "track seed");
+  play->add_option("--record", record, "also record the drive (.mp4 or .gif)");
+
+  auto* rec = app.add_subcommand("record", "record the scripted pure-pursuit driver (.mp4 or .gif, 600x400)");
+  std::string video_out;
+  int max_steps = 1000;
+  rec->add_option("--seed", seed, "track seed");
+  rec->add_option("--out", video_out, "output .mp4 or .gif")->required();
+  rec->add_option("--steps", max_steps, "at most this many frames")->check(CLI::PositiveNumber);
+
+  auto* sheet = app.add_subcommand("sheet", "contact sheet PNG of the preprocessed observations");
+  std::string sheet_out;
+  int sheet_steps = 40;
+  sheet->add_option("--seed", seed, "track seed");
+  sheet->add_option("--out", sheet_out, "output PNG")->required();
+  sheet->add_option("--steps", sheet_steps, "agent steps (a row every 5)")->check(CLI::PositiveNumber);
+
+  auto* bench_vec = app.add_subcommand("bench-vector", "agent steps/s through the pipeline in a VectorEnv");
+  int vec_steps = 8000;
+  bench_vec->add_option("--steps", vec_steps, "agent steps per measurement")->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*track) return cmd_track(seed);
     if (*replay) return cmd_replay(seed, actions, discrete, out, frames, frame_steps, track_file);
     if (*bench) return cmd_bench(steps);
+    if (*play) return cmd_play(seed, record);
+    if (*rec) return cmd_record(seed, video_out, max_steps);
+    if (*sheet) return cmd_sheet(seed, sheet_out, sheet_steps);
+    if (*bench_vec) return cmd_bench_vector(vec_steps);
   } catch (const std::exception& e) {
     std::cerr << "carracing: " << e.what() << "\n";
     return 1;
