@@ -31,14 +31,29 @@ void Sequential<T>::finalize() {
   for (const auto& l : layers_) n += l->num_params();
   params_.assign(n, T(0));
   grads_.assign(n, T(0));
+  p_ = params_.data();
+  g_ = grads_.data();
   std::size_t off = 0;
   for (auto& l : layers_) {
-    l->bind(params_.data() + off, grads_.data() + off);
+    l->bind(p_ + off, g_ + off);
     off += l->num_params();
   }
   acts_.resize(layers_.size());
   deltas_.resize(layers_.size());
   finalized_ = true;
+}
+
+template <class T>
+void Sequential<T>::bind_external(T* params, T* grads) {
+  if (!finalized_) throw std::logic_error("Sequential: finalize() before bind_external()");
+  std::copy(p_, p_ + params_.size(), params);
+  std::copy(g_, g_ + params_.size(), grads);
+  p_ = params, g_ = grads;
+  std::size_t off = 0;
+  for (auto& l : layers_) {
+    l->bind(p_ + off, g_ + off);
+    off += l->num_params();
+  }
 }
 
 template <class T>
@@ -94,7 +109,7 @@ const Mat<T>& Sequential<T>::backward(const Mat<T>& dy, bool want_dx) {
 
 template <class T>
 void Sequential<T>::zero_grad() {
-  std::fill(grads_.begin(), grads_.end(), T(0));
+  std::fill(g_, g_ + params_.size(), T(0));
 }
 
 template <class T>

@@ -24,6 +24,10 @@ class Sequential {
   Sequential& activation(const std::string& kind);
   // Binds every layer to the flat buffers; call after the last layer is added.
   void finalize();
+  // Moves the parameters into caller-owned buffers of num_params() values (a model made of several
+  // networks keeps them all in one buffer for one optimizer). Current values are copied over.
+  void bind_external(T* params, T* grads);
+  std::size_t num_params() const { return params_.size(); }
 
   // Orthogonal with `gain` for every layer but the last, which gets `last_gain` (PPO: sqrt(2) for
   // the trunk, 0.01 for a policy head, 1 for a value head); or PyTorch's default init.
@@ -38,9 +42,9 @@ class Sequential {
   const Mat<T>& backward(const Mat<T>& dy, bool want_dx = false);
   void zero_grad();
 
-  std::span<T> params() { return params_; }
-  std::span<T> grads() { return grads_; }
-  std::span<const T> params() const { return params_; }
+  std::span<T> params() { return {p_, params_.size()}; }
+  std::span<T> grads() { return {g_, params_.size()}; }
+  std::span<const T> params() const { return {p_, params_.size()}; }
   Shape input_shape() const { return input_; }
   Shape output_shape() const { return shape_; }
   std::size_t num_layers() const { return layers_.size(); }
@@ -52,7 +56,9 @@ class Sequential {
   Sequential& add(std::unique_ptr<Layer<T>> l);
   Shape input_, shape_;
   std::vector<std::unique_ptr<Layer<T>>> layers_;
-  std::vector<T> params_, grads_;
+  std::vector<T> params_, grads_;  // own storage (sizes the model even when bound externally)
+  T* p_ = nullptr;
+  T* g_ = nullptr;
   const Mat<T>* input_act_ = nullptr;
   std::vector<Mat<T>> acts_;   // acts_[i] = output of layer i
   std::vector<Mat<T>> deltas_;  // gradient w.r.t. each layer's input

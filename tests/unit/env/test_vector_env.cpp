@@ -1,5 +1,7 @@
 // VectorEnv: determinism across thread counts, auto-reset, the final observation kept.
+#include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -60,9 +62,35 @@ TEST(VectorEnv, AutoResetKeepsTheFinalObservationAndStatistics) {
       EXPECT_NE(std::memcmp(v.obs() + 12, ro, sizeof ro), 0);
     }
   }
-  // The next episode continues env 1's own stream (Gymnasium's reset() without a seed).
-  ref.reset(std::nullopt, ro);
+  // Episode 1 of env 1 is seeded 0 + 1 + 1 * 2.
+  ref.reset(3, ro);
   EXPECT_EQ(std::memcmp(v.obs() + 12, ro, sizeof ro), 0);
+  EXPECT_EQ(v.episode_seed(1), 3u);
+}
+
+TEST(VectorEnv, SaveLoadRebuildsTheExactStateByReplay) {
+  auto make = [](int) { return std::make_unique<CarRacingEnv>(); };
+  VectorEnv a(2, make, 2), b(2, make, 1);
+  a.reset(5);
+  std::vector<float> act(6);
+  auto actions = [&](int t) {
+    for (int i = 0; i < 2; ++i) act[3 * i] = 0.4f * std::sin(0.3f * t + i), act[3 * i + 1] = 0.7f, act[3 * i + 2] = 0;
+    return act.data();
+  };
+  for (int t = 0; t < 30; ++t) a.step(actions(t));
+  std::stringstream ss;
+  a.save_state(ss);
+  b.load_state(ss);
+  const std::size_t ob = a.spec().obs_bytes();
+  EXPECT_EQ(std::memcmp(a.obs(), b.obs(), 2 * ob), 0);
+  for (int t = 30; t < 60; ++t) {
+    a.step(actions(t));
+    b.step(actions(t));
+    ASSERT_EQ(std::memcmp(a.obs(), b.obs(), 2 * ob), 0) << "step " << t;
+    ASSERT_EQ(a.results()[0].reward, b.results()[0].reward);
+  }
+  std::stringstream bad("xx");
+  EXPECT_THROW(b.load_state(bad), std::runtime_error);
 }
 
 TEST(VectorEnv, ErrorsInWorkersReachTheCaller) {
