@@ -9,7 +9,7 @@ namespace kerb::env {
 
 CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids) : cfg_(pipeline), aids_(aids) {
   if (cfg_.as_float) throw std::invalid_argument("CarRacingEnv keeps observations as uint8; set as_float = false");
-  pipe_ = make_carracing_pipeline(cfg_);
+  pipe_ = make_carracing_pipeline(cfg_, &base_);
   spec_.name = cfg_.car.continuous ? "carracing" : "carracing-discrete";
   spec_.obs_shape = {std::max(1, cfg_.stack), GrayResize::kSize, GrayResize::kSize};
   spec_.obs_type = ObsType::kU8;

@@ -25,6 +25,7 @@ class CarRacingEnv final : public Env {
   void reset(std::optional<std::uint64_t> seed, void* obs) override;
   EnvStep step(const float* action, void* obs) override;
   FrameEnv& pipeline() { return *pipe_; }
+  CarRacing& car_racing() { return *base_; }
 
  private:
   void write_obs(void* obs) const;
@@ -32,6 +33,7 @@ class CarRacingEnv final : public Env {
   TrainingAids aids_;
   EnvSpec spec_;
   std::unique_ptr<FrameEnv> pipe_;
+  CarRacing* base_ = nullptr;
   double episode_return_ = 0;
   int episode_length_ = 0, last_tiles_ = 0, steps_since_tile_ = 0;
 };

@@ -108,8 +108,10 @@ StepResult FrameStack::step(const Action& a, bool render) {
   return r;
 }
 
-std::unique_ptr<FrameEnv> make_carracing_pipeline(const PipelineConfig& cfg) {
-  std::unique_ptr<FrameEnv> e = std::make_unique<CarRacingFrames>(cfg.car);
+std::unique_ptr<FrameEnv> make_carracing_pipeline(const PipelineConfig& cfg, CarRacing** base) {
+  auto frames = std::make_unique<CarRacingFrames>(cfg.car);
+  if (base) *base = &frames->env();
+  std::unique_ptr<FrameEnv> e = std::move(frames);
   if (cfg.zoom_frames > 0) e = std::make_unique<SkipZoom>(std::move(e), cfg.zoom_frames);
   if (cfg.frame_skip > 1) e = std::make_unique<FrameSkip>(std::move(e), cfg.frame_skip);
   e = std::make_unique<GrayResize>(std::move(e), cfg.layout, cfg.as_float);

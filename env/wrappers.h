@@ -132,6 +132,7 @@ struct PipelineConfig {
 };
 
 // The report's pipeline: (stack, 84, 84) observations.
-std::unique_ptr<FrameEnv> make_carracing_pipeline(const PipelineConfig& cfg = {});
+// base, when given, receives the CarRacing at the bottom (for videos of what the agent does).
+std::unique_ptr<FrameEnv> make_carracing_pipeline(const PipelineConfig& cfg = {}, CarRacing** base = nullptr);
 
 }  // namespace kerb::env

@@ -1,7 +1,19 @@
-# kerb_nn: layers and networks on Eigen with hand-written backward passes. PPO itself is issue 5.
+# kerb_nn: layers and networks on Eigen with hand-written backward passes.
 add_library(kerb_nn nn/layers.cpp nn/sequential.cpp nn/weights.cpp)
 target_include_directories(kerb_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_nn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX kerb_optim PRIVATE kerb_flags)
 
 add_executable(nn-bench nn/tools/nn_bench.cpp)
 target_link_libraries(nn-bench PRIVATE kerb_nn kerb_optim kerb_flags CLI11::CLI11 fmt::fmt)
+
+# kerb_ppo: the actor-critic, PPO's loss and GAE, the trainer and evaluation.
+add_library(kerb_ppo config.cpp actor_critic.cpp gae.cpp loss.cpp evaluate.cpp trainer.cpp plot.cpp)
+target_include_directories(kerb_ppo PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env PRIVATE kerb_flags yaml-cpp fmt::fmt
+  opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(kerb_ppo PRIVATE KERB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(ppo-train apps/ppo_train.cpp)
+target_link_libraries(ppo-train PRIVATE kerb_ppo kerb_flags CLI11::CLI11 fmt::fmt)
+add_executable(ppo-eval apps/ppo_eval.cpp)
+target_link_libraries(ppo-eval PRIVATE kerb_ppo kerb_flags CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

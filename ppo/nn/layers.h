@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -14,6 +15,12 @@ namespace kerb::nn {
 
 template <class T>
 using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Parameter buffers are allocated with Eigen's alignment, so each layer's weights sit at the same
+// address alignment in every run: Eigen's vectorised reductions peel by alignment, and a different
+// peel is a different summation order (results would then depend on the heap layout).
+template <class T>
+using AlignedVector = std::vector<T, Eigen::aligned_allocator<T>>;
 
 struct Shape {
   int c = 1, h = 1, w = 1;

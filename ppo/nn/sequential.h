@@ -56,7 +56,7 @@ class Sequential {
   Sequential& add(std::unique_ptr<Layer<T>> l);
   Shape input_, shape_;
   std::vector<std::unique_ptr<Layer<T>>> layers_;
-  std::vector<T> params_, grads_;  // own storage (sizes the model even when bound externally)
+  AlignedVector<T> params_, grads_;  // own storage (sizes the model even when bound externally)
   T* p_ = nullptr;
   T* g_ = nullptr;
   const Mat<T>* input_act_ = nullptr;

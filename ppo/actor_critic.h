@@ -1,0 +1,59 @@
+#pragma once
+// The actor-critic: a trunk (Nature CNN on (stack, 84, 84) pixels scaled to [0, 1], or an MLP),
+// shared by policy and value or one each, a policy head (Gaussian mean over normalised [-1, 1]
+// actions, or categorical logits), a value head, and a state-independent log std. All parameters
+// live in one flat buffer and all gradients in another, so one optimizer steps the whole model.
+// Orthogonal init: sqrt(2) for the trunk, 0.01 for the policy head, 1 for the value head.
+#include <iosfwd>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "env/env.h"
+#include "ppo/config.h"
+#include "ppo/nn/sequential.h"
+
+namespace kerb::ppo {
+
+using Matf = nn::Mat<float>;
+
+class ActorCritic {
+ public:
+  ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg);
+
+  // obs: rows of raw observations (uint8 pixels or float32 vectors), batch of them.
+  void load_obs(const std::uint8_t* obs, int batch);
+  // Forward on the loaded batch: policy output (batch x A) and values (batch).
+  void forward(bool training);
+  const Matf& policy_out() const { return *pi_out_; }
+  const Matf& values() const { return *v_out_; }  // batch x 1
+  // Backward from dL/d(policy output) and dL/d(value); dL/d(log_std) is added by the caller.
+  void backward(const Matf& dpi, const Matf& dv);
+  void zero_grad();
+
+  std::span<float> params() { return params_; }
+  std::span<float> grads() { return grads_; }
+  std::span<float> log_std() { return {params_.data() + log_std_off_, static_cast<std::size_t>(act_dim_)}; }
+  std::span<float> log_std_grad() { return {grads_.data() + log_std_off_, static_cast<std::size_t>(act_dim_)}; }
+  int action_dim() const { return act_dim_; }  // continuous dims, or the number of discrete actions
+  bool discrete() const { return discrete_; }
+  std::string describe() const;
+
+  void save(std::ostream& out) const;  // flat parameters with a checksum
+  void load(std::istream& in);
+
+ private:
+  bool discrete_;
+  int act_dim_;
+  bool shared_;
+  bool pixels_;
+  std::size_t obs_size_;
+  std::unique_ptr<nn::Sequential<float>> trunk_pi_, trunk_v_, head_pi_, head_v_;
+  nn::AlignedVector<float> params_, grads_;
+  std::size_t log_std_off_ = 0;
+  Matf x_, dfeat_;
+  const Matf* pi_out_ = nullptr;
+  const Matf* v_out_ = nullptr;
+};
+
+}  // namespace kerb::ppo

@@ -1,0 +1,57 @@
+// ppo-eval: the deterministic policy of a run on held-out tracks, true reward, as JSON.
+//   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--out eval.json]
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "env/file_io.h"
+#include "ppo/actor_critic.h"
+#include "ppo/evaluate.h"
+#include "ppo/trainer.h"
+
+using namespace kerb::ppo;
+
+int main(int argc, char** argv) {
+  CLI::App app{"ppo-eval: evaluate a trained run on held-out tracks"};
+  std::string dir, video, out;
+  int episodes = 100;
+  std::uint64_t seed = 2'000'000'000ull;  // disjoint from training (seed*1000+...) and periodic eval (1e9+k)
+  app.add_option("--checkpoint", dir, "run directory (holds config.yaml and model.bin)")->required();
+  app.add_option("--episodes", episodes, "episodes (tracks BASE, BASE+1, ...)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "first track seed");
+  app.add_option("--video", video, "record the first episode (.mp4 or .gif)");
+  app.add_option("--out", out, "also write the JSON here");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const PpoConfig cfg = load_run_config(dir);
+    auto probe = make_env(cfg, true);
+    ActorCritic model(probe->spec(), cfg);
+    std::ifstream in(dir + "/model.bin", std::ios::binary);
+    if (!in) throw std::runtime_error("no model.bin in '" + dir + "'");
+    model.load(in);
+    const EvalResult r = evaluate(model, cfg, episodes, seed, video);
+    nlohmann::ordered_json j;
+    j["checkpoint"] = dir;
+    j["env"] = cfg.env;
+    j["continuous"] = cfg.continuous;
+    j["episodes"] = r.returns.size();
+    j["first_seed"] = seed;
+    j["mean"] = r.mean();
+    j["std"] = r.std();
+    j["lap_finished_rate"] = r.lap_rate();
+    j["returns"] = r.returns;
+    j["lengths"] = r.lengths;
+    const std::string text = j.dump(2) + "\n";
+    std::cout << text;
+    if (!out.empty()) kerb::env::write_file_atomic(out, text);
+    std::cerr << fmt::format("ppo-eval: {:.2f} +- {:.2f} over {} episodes, lap finished {:.0f}%\n", r.mean(), r.std(),
+                             r.returns.size(), 100 * r.lap_rate());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "ppo-eval: " << e.what() << "\n";
+    return 1;
+  }
+}

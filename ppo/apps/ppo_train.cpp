@@ -1,0 +1,97 @@
+// ppo-train: trains PPO on CarRacing (continuous by default) or Pendulum.
+//   ppo-train --continuous                      CarRacing, continuous actions, defaults that learn
+//   ppo-train --discrete | --env pendulum       the 5 discrete actions | Pendulum-v1
+//   --config run.yaml --set key=value ...       defaults < config file < flags < --set
+//   --print-config                              the resolved config, then exit
+//   --seed S --steps N --threads T --out DIR    --resume DIR continues a run bit for bit
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "ppo/config.h"
+#include "ppo/trainer.h"
+
+namespace fs = std::filesystem;
+using namespace kerb::ppo;
+
+int main(int argc, char** argv) {
+  CLI::App app{"ppo-train: PPO on CarRacing or Pendulum"};
+  bool continuous = false, discrete = false, print_config = false;
+  std::string env_name, config_file, out, resume;
+  std::vector<std::string> sets;
+  std::int64_t seed = -1, steps = -1;
+  int threads = -1;
+  app.add_flag("--continuous", continuous, "CarRacing with continuous actions (the default)");
+  app.add_flag("--discrete", discrete, "CarRacing with the 5 discrete actions");
+  app.add_option("--env", env_name, "carracing (default) or pendulum");
+  app.add_option("--config", config_file, "YAML run config");
+  app.add_option("--set", sets, "override one key: --set lr=1e-4 (repeatable)");
+  app.add_flag("--print-config", print_config, "print the resolved config and exit");
+  app.add_option("--seed", seed, "run seed");
+  app.add_option("--steps", steps, "total agent steps");
+  app.add_option("--threads", threads, "threads for envs and networks");
+  app.add_option("--out", out, "run directory (default runs/<env>-<mode>-seed<S>-<time>)");
+  app.add_option("--resume", resume, "continue the run in this directory from its checkpoint");
+  long stop_after = 0;
+  app.add_option("--stop-after", stop_after, "checkpoint and exit after this many agent steps (resume later)");
+  CLI11_PARSE(app, argc, argv);
+
+  std::string command;
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+  try {
+    if (continuous && discrete) throw std::invalid_argument("--continuous and --discrete exclude each other");
+    PpoConfig cfg;
+    if (!resume.empty()) {
+      if (!config_file.empty() || !sets.empty() || seed >= 0 || steps >= 0 || discrete)
+        throw std::invalid_argument("--resume takes the run's own config.yaml; drop --config/--set/--seed/--steps");
+      cfg = load_run_config(resume);
+      if (threads > 0) throw std::invalid_argument("--resume keeps the run's threads (results depend on them)");
+    } else {
+      std::string env = env_name.empty() ? "carracing" : env_name;
+      cfg = defaults_for(env, !discrete);
+      if (!config_file.empty()) {
+        PpoConfig probe = cfg;
+        apply_yaml_file(probe, config_file);
+        if (probe.env != cfg.env && env_name.empty()) cfg = defaults_for(probe.env, !discrete);
+        apply_yaml_file(cfg, config_file);
+      }
+      if (!env_name.empty()) cfg.env = env_name;
+      if (discrete) cfg.continuous = false;
+      if (seed >= 0) cfg.seed = static_cast<std::uint64_t>(seed);
+      if (steps > 0) cfg.total_steps = steps;
+      if (threads > 0) cfg.threads = threads;
+      for (const auto& kv : sets) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos) throw std::invalid_argument("--set needs key=value, got '" + kv + "'");
+        set_key(cfg, kv.substr(0, eq), kv.substr(eq + 1));
+      }
+    }
+    validate(cfg);
+    if (print_config) {
+      std::cout << to_yaml(cfg);
+      return 0;
+    }
+    std::string dir = resume;
+    if (dir.empty()) {
+      dir = out;
+      if (dir.empty()) {
+        const std::time_t now = std::time(nullptr);
+        char stamp[32];
+        std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+        dir = fmt::format("runs/{}-{}-seed{}-{}", cfg.env, cfg.continuous ? "continuous" : "discrete", cfg.seed, stamp);
+      }
+      if (fs::exists(dir + "/checkpoint.bin"))
+        throw std::invalid_argument("'" + dir + "' already holds a run; continue it with --resume " + dir +
+                                    " or choose another --out");
+    }
+    Trainer trainer(cfg, dir, RunInfo{command});
+    return trainer.run(!resume.empty(), stop_after);
+  } catch (const std::exception& e) {
+    std::cerr << "ppo-train: " << e.what() << "\n";
+    return 1;
+  }
+}

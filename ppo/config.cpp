@@ -1,0 +1,283 @@
+#include "ppo/config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace kerb::ppo {
+namespace {
+
+struct Binding {
+  KeyInfo info;
+  std::function<void(PpoConfig&, const std::string&)> set;
+  std::function<std::string(const PpoConfig&)> get;
+};
+
+[[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& want) {
+  throw std::invalid_argument("config key '" + key + "': '" + value + "' is not " + want);
+}
+
+double parse_double(const std::string& k, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used != v.size()) throw std::invalid_argument("");
+    return d;
+  } catch (const std::exception&) {
+    bad(k, v, "a number");
+  }
+}
+long parse_long(const std::string& k, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    std::string t = v;
+    t.erase(std::remove(t.begin(), t.end(), '_'), t.end());
+    const double d = std::stod(t, &used);  // accepts 2e6
+    if (used != t.size() || d != std::floor(d)) throw std::invalid_argument("");
+    return static_cast<long>(d);
+  } catch (const std::exception&) {
+    bad(k, v, "an integer");
+  }
+}
+bool parse_bool(const std::string& k, const std::string& v) {
+  if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
+  if (v == "false" || v == "0" || v == "no" || v == "off") return false;
+  bad(k, v, "true or false");
+}
+std::string fmt_double(double d) {
+  std::ostringstream ss;
+  ss.precision(10);
+  ss << d;
+  return ss.str();
+}
+
+#define KERB_D(name, doc) \
+  {{#name, "float", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_double(#name, v); }, \
+   [](const PpoConfig& c) { return fmt_double(c.name); }}
+#define KERB_I(name, doc) \
+  {{#name, "int", doc}, [](PpoConfig& c, const std::string& v) { c.name = static_cast<decltype(c.name)>(parse_long(#name, v)); }, \
+   [](const PpoConfig& c) { return std::to_string(c.name); }}
+#define KERB_B(name, doc) \
+  {{#name, "bool", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_bool(#name, v); }, \
+   [](const PpoConfig& c) { return std::string(c.name ? "true" : "false"); }}
+#define KERB_S(name, doc) \
+  {{#name, "string", doc}, [](PpoConfig& c, const std::string& v) { c.name = v; }, \
+   [](const PpoConfig& c) { return c.name; }}
+
+const std::vector<Binding>& bindings() {
+  static const std::vector<Binding> b = {
+      KERB_S(env, "task: carracing | pendulum"),
+      KERB_B(continuous, "carracing: continuous actions (false: the 5 discrete actions)"),
+      KERB_I(seed, "run seed: network init, sampling, training tracks seed+i+k*num_envs"),
+      KERB_I(total_steps, "agent steps to train, over all envs"),
+      KERB_I(num_envs, "parallel envs"),
+      KERB_I(threads, "threads for envs and for Eigen"),
+      KERB_I(frame_skip, "carracing: frames per agent step"),
+      KERB_I(frame_stack, "carracing: stacked 84x84 frames"),
+      KERB_I(zoom_frames, "carracing: no-op frames skipped at reset"),
+      KERB_I(no_progress_steps, "training aid: end an episode after N agent steps without a new tile (0 off)"),
+      KERB_D(grass_penalty, "training aid: reward penalty per agent step on grass (0 off)"),
+      KERB_I(rollout_steps, "steps per env per update"),
+      KERB_I(epochs, "passes over each rollout"),
+      KERB_I(minibatches, "minibatches per epoch"),
+      KERB_D(gamma, "discount"),
+      KERB_D(gae_lambda, "GAE lambda"),
+      KERB_D(clip, "PPO ratio clip"),
+      KERB_B(clip_value, "clip the value loss around the old values"),
+      KERB_D(value_coef, "value loss weight"),
+      KERB_D(entropy_coef, "entropy bonus weight"),
+      KERB_D(max_grad_norm, "global gradient-norm clip (0 off)"),
+      KERB_D(target_kl, "stop the update's epochs when approx KL exceeds this (0 off)"),
+      KERB_B(norm_adv, "normalise advantages per minibatch"),
+      KERB_B(scale_rewards, "divide rewards by the running std of discounted returns"),
+      KERB_S(distribution, "continuous policy: gaussian (clipped outside) | tanh_gaussian (squashed)"),
+      KERB_D(log_std_init, "initial log std of the Gaussian policy"),
+      KERB_S(trunk, "network trunk: nature (CNN) | mlp"),
+      KERB_D(cnn_width, "nature CNN channel multiplier (0.5 = half width)"),
+      KERB_I(hidden, "nature CNN fully connected width"),
+      {{"mlp_hidden", "int list", "mlp trunk hidden sizes, e.g. 64,64"},
+       [](PpoConfig& c, const std::string& v) {
+         c.mlp_hidden.clear();
+         std::stringstream ss(v);
+         std::string cell;
+         while (std::getline(ss, cell, ',')) {
+           cell.erase(std::remove_if(cell.begin(), cell.end(), [](char ch) { return ch == ' ' || ch == '[' || ch == ']'; }), cell.end());
+           if (!cell.empty()) c.mlp_hidden.push_back(static_cast<int>(parse_long("mlp_hidden", cell)));
+         }
+       },
+       [](const PpoConfig& c) {
+         std::string s = "[";
+         for (std::size_t i = 0; i < c.mlp_hidden.size(); ++i) s += (i ? ", " : "") + std::to_string(c.mlp_hidden[i]);
+         return s + "]";
+       }},
+      KERB_B(shared_trunk, "one trunk for policy and value (false: two)"),
+      KERB_S(optimizer, "adam | adam_ppo | nonstationary_adam"),
+      KERB_D(lr, "learning rate"),
+      KERB_S(lr_schedule, "constant | linear | cosine"),
+      KERB_D(beta1, "Adam beta1 (negative: the preset's)"),
+      KERB_D(beta2, "Adam beta2 (negative: the preset's)"),
+      KERB_D(eps, "Adam eps (negative: the preset's)"),
+      KERB_D(weight_decay, "Adam L2 weight decay"),
+      KERB_I(eval_every, "evaluate every N agent steps (0: only at the end)"),
+      KERB_I(eval_episodes, "episodes per evaluation (held-out tracks)"),
+      KERB_I(eval_seed, "first held-out evaluation seed"),
+      KERB_I(checkpoint_every, "checkpoint every N agent steps"),
+  };
+  return b;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+}  // namespace
+
+const std::vector<KeyInfo>& config_keys() {
+  static const std::vector<KeyInfo> keys = [] {
+    std::vector<KeyInfo> k;
+    for (const auto& b : bindings()) k.push_back(b.info);
+    return k;
+  }();
+  return keys;
+}
+
+void set_key(PpoConfig& cfg, const std::string& key, const std::string& value) {
+  for (const auto& b : bindings())
+    if (b.info.name == key) return b.set(cfg, value);
+  std::string best;
+  std::size_t best_d = 1000;
+  for (const auto& b : bindings()) {
+    const std::size_t d = edit_distance(key, b.info.name);
+    if (d < best_d) best_d = d, best = b.info.name;
+  }
+  throw std::invalid_argument("unknown config key '" + key + "'" +
+                              (best_d <= 3 ? "; did you mean '" + best + "'?" : "; see --print-config for the keys"));
+}
+
+void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw std::invalid_argument(source + ": a run config is a mapping of key: value");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const int line = kv.first.Mark().line + 1;
+    std::string value;
+    if (kv.second.IsSequence()) {
+      for (const auto& item : kv.second) value += (value.empty() ? "" : ",") + item.as<std::string>();
+    } else if (kv.second.IsScalar()) {
+      value = kv.second.as<std::string>();
+    } else {
+      throw std::invalid_argument(source + ":" + std::to_string(line) + ": '" + key + "' needs a value");
+    }
+    try {
+      set_key(cfg, key, value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ":" + std::to_string(line) + ": " + e.what());
+    }
+  }
+}
+
+void apply_yaml_file(PpoConfig& cfg, const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument("cannot open config file '" + path + "'");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  apply_yaml_text(cfg, ss.str(), path);
+}
+
+void validate(const PpoConfig& c) {
+  auto need = [](bool ok, const std::string& key, const std::string& what) {
+    if (!ok) throw std::invalid_argument("config key '" + key + "' " + what);
+  };
+  need(c.env == "carracing" || c.env == "pendulum", "env", "must be carracing or pendulum, got '" + c.env + "'");
+  need(c.total_steps > 0, "total_steps", "must be > 0");
+  need(c.num_envs >= 1 && c.num_envs <= 1024, "num_envs", "must be in [1, 1024]");
+  need(c.threads >= 1 && c.threads <= 64, "threads", "must be in [1, 64]");
+  need(c.frame_skip >= 1, "frame_skip", "must be >= 1");
+  need(c.frame_stack >= 1 && c.frame_stack <= 16, "frame_stack", "must be in [1, 16]");
+  need(c.zoom_frames >= 0, "zoom_frames", "must be >= 0");
+  need(c.no_progress_steps >= 0, "no_progress_steps", "must be >= 0 (0 off)");
+  need(c.rollout_steps >= 1, "rollout_steps", "must be >= 1");
+  need(c.epochs >= 1, "epochs", "must be >= 1");
+  need(c.minibatches >= 1 && c.minibatches <= c.num_envs * c.rollout_steps, "minibatches",
+       "must be in [1, num_envs * rollout_steps]");
+  need(c.gamma > 0 && c.gamma <= 1, "gamma", "must be in (0, 1]");
+  need(c.gae_lambda >= 0 && c.gae_lambda <= 1, "gae_lambda", "must be in [0, 1]");
+  need(c.clip > 0 && c.clip < 1, "clip", "must be in (0, 1)");
+  need(c.value_coef >= 0, "value_coef", "must be >= 0");
+  need(c.entropy_coef >= 0, "entropy_coef", "must be >= 0");
+  need(c.max_grad_norm >= 0, "max_grad_norm", "must be >= 0 (0 off)");
+  need(c.target_kl >= 0, "target_kl", "must be >= 0 (0 off)");
+  need(c.distribution == "gaussian" || c.distribution == "tanh_gaussian", "distribution",
+       "must be gaussian or tanh_gaussian");
+  need(c.log_std_init > -10 && c.log_std_init < 3, "log_std_init", "must be in (-10, 3)");
+  need(c.trunk == "nature" || c.trunk == "mlp", "trunk", "must be nature or mlp");
+  need(c.cnn_width > 0 && c.cnn_width <= 4, "cnn_width", "must be in (0, 4]");
+  need(c.hidden >= 1, "hidden", "must be >= 1");
+  need(c.optimizer == "adam" || c.optimizer == "adam_ppo" || c.optimizer == "nonstationary_adam", "optimizer",
+       "must be adam, adam_ppo or nonstationary_adam");
+  need(c.lr > 0 && c.lr < 1, "lr", "must be in (0, 1)");
+  need(c.lr_schedule == "constant" || c.lr_schedule == "linear" || c.lr_schedule == "cosine", "lr_schedule",
+       "must be constant, linear or cosine");
+  need(c.beta1 < 1, "beta1", "must be < 1 (negative: the preset's)");
+  need(c.beta2 < 1, "beta2", "must be < 1 (negative: the preset's)");
+  need(c.weight_decay >= 0, "weight_decay", "must be >= 0");
+  need(c.eval_every >= 0, "eval_every", "must be >= 0");
+  need(c.eval_episodes >= 1, "eval_episodes", "must be >= 1");
+  need(c.checkpoint_every >= 0, "checkpoint_every", "must be >= 0");
+  need(c.env != "pendulum" || c.trunk == "mlp", "trunk", "must be mlp for pendulum (its observations are 3 numbers)");
+  need(c.env != "carracing" || c.trunk == "nature", "trunk", "must be nature for carracing (pixels)");
+}
+
+std::string to_yaml(const PpoConfig& cfg) {
+  std::string out;
+  for (const auto& b : bindings()) out += b.info.name + ": " + b.get(cfg) + "\n";
+  return out;
+}
+
+PpoConfig defaults_for(const std::string& env, bool continuous) {
+  PpoConfig c;
+  c.env = env;
+  c.continuous = continuous;
+  if (env == "pendulum") {
+    // CleanRL's continuous recipe, shortened rollouts with more envs.
+    c.trunk = "mlp";
+    c.mlp_hidden = {64, 64};
+    c.shared_trunk = false;
+    c.total_steps = 1'000'000;
+    c.num_envs = 8;
+    c.rollout_steps = 256;
+    c.epochs = 10;
+    c.minibatches = 32;
+    c.lr = 1e-3;
+    c.log_std_init = 0.0;
+    c.gae_lambda = 0.95;
+    c.eval_every = 50'000;
+    c.eval_episodes = 20;
+    c.checkpoint_every = 200'000;
+  }
+  return c;
+}
+
+}  // namespace kerb::ppo

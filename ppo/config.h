@@ -1,0 +1,82 @@
+#pragma once
+// Every hyperparameter of a run in one struct, with one registry of keys that YAML files,
+// `--set key=value` and `--print-config` all go through. Precedence: defaults < --config file <
+// command-line flags < --set. Unknown keys, bad types and out-of-range values are errors naming
+// the key (with a suggestion for a misspelt key).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace kerb::ppo {
+
+struct PpoConfig {
+  // task
+  std::string env = "carracing";  // carracing | pendulum
+  bool continuous = true;         // carracing only; false = the 5 discrete actions
+  std::uint64_t seed = 1;
+  long total_steps = 2'000'000;   // agent steps over all envs
+  int num_envs = 8;
+  int threads = 2;                // env threads and Eigen threads
+  // carracing pipeline
+  int frame_skip = 4;
+  int frame_stack = 4;
+  int zoom_frames = 50;
+  // training aids (off by default; never in evaluation scores)
+  int no_progress_steps = 0;
+  double grass_penalty = 0;
+  // PPO
+  int rollout_steps = 128;  // per env
+  int epochs = 4;
+  int minibatches = 4;
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  double clip = 0.2;
+  bool clip_value = true;
+  double value_coef = 0.5;
+  double entropy_coef = 0.0;
+  double max_grad_norm = 0.5;
+  double target_kl = 0;     // 0 = no early stop
+  bool norm_adv = true;
+  bool scale_rewards = true;  // divide rewards by the running std of discounted returns
+  // policy
+  std::string distribution = "gaussian";  // gaussian | tanh_gaussian (continuous); categorical is implied by discrete
+  double log_std_init = -0.5;
+  // network
+  std::string trunk = "nature";  // nature | mlp
+  double cnn_width = 1.0;
+  int hidden = 512;
+  std::vector<int> mlp_hidden = {64, 64};
+  bool shared_trunk = true;
+  // optimizer
+  std::string optimizer = "adam_ppo";  // adam | adam_ppo | nonstationary_adam
+  double lr = 2.5e-4;
+  std::string lr_schedule = "linear";  // constant | linear | cosine
+  double beta1 = -1, beta2 = -1, eps = -1;  // < 0: the preset's value
+  double weight_decay = 0;
+  // evaluation and checkpoints
+  long eval_every = 100'000;  // agent steps; 0 = only at the end
+  int eval_episodes = 10;
+  std::uint64_t eval_seed = 1'000'000'000;  // held-out tracks: disjoint from training seeds
+  long checkpoint_every = 100'000;
+};
+
+// One line per key: name, type and doc, in print order.
+struct KeyInfo {
+  std::string name, type, doc;
+};
+const std::vector<KeyInfo>& config_keys();
+
+// Sets one key from its text form. Throws std::invalid_argument naming the key.
+void set_key(PpoConfig& cfg, const std::string& key, const std::string& value);
+// Applies a YAML mapping (file path); unknown keys and bad values are errors naming the line.
+void apply_yaml_file(PpoConfig& cfg, const std::string& path);
+void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string& source);
+// Checks ranges and combinations; throws naming the key and the allowed range.
+void validate(const PpoConfig& cfg);
+// The resolved config as YAML (what --print-config prints and config.yaml stores).
+std::string to_yaml(const PpoConfig& cfg);
+// Defaults per task: pendulum gets an MLP recipe.
+PpoConfig defaults_for(const std::string& env, bool continuous = true);
+
+}  // namespace kerb::ppo

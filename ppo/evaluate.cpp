@@ -1,0 +1,92 @@
+#include "ppo/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "env/carracing_agent_env.h"
+#include "env/pendulum.h"
+#include "env/video.h"
+
+namespace kerb::ppo {
+
+double EvalResult::mean() const {
+  double s = 0;
+  for (double r : returns) s += r;
+  return returns.empty() ? 0 : s / returns.size();
+}
+double EvalResult::std() const {
+  if (returns.size() < 2) return 0;
+  const double m = mean();
+  double s = 0;
+  for (double r : returns) s += (r - m) * (r - m);
+  return std::sqrt(s / returns.size());
+}
+double EvalResult::lap_rate() const {
+  if (lap_finished.empty()) return 0;
+  return static_cast<double>(std::count(lap_finished.begin(), lap_finished.end(), true)) / lap_finished.size();
+}
+
+std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
+  if (cfg.env == "pendulum") return std::make_unique<env::Pendulum>(200);
+  env::PipelineConfig p;
+  p.car.continuous = cfg.continuous;
+  p.frame_skip = cfg.frame_skip;
+  p.stack = cfg.frame_stack;
+  p.zoom_frames = cfg.zoom_frames;
+  env::TrainingAids aids;
+  if (!for_evaluation) {
+    aids.no_progress_steps = cfg.no_progress_steps;
+    aids.grass_penalty = cfg.grass_penalty;
+  }
+  return std::make_unique<env::CarRacingEnv>(p, aids);
+}
+
+void to_env_action(const env::EnvSpec& spec, const float* a, float* out) {
+  for (int j = 0; j < spec.action_dim; ++j) {
+    const float x = std::clamp(a[j], -1.f, 1.f);
+    out[j] = spec.action_low[j] + 0.5f * (x + 1.f) * (spec.action_high[j] - spec.action_low[j]);
+  }
+}
+
+EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
+                    const std::string& video) {
+  auto e = make_env(cfg, true);
+  const env::EnvSpec& spec = e->spec();
+  std::vector<std::uint8_t> obs(spec.obs_bytes());
+  std::vector<float> act(std::max(1, spec.action_dim)), env_act(std::max(1, spec.action_dim));
+  EvalResult res;
+  for (int ep = 0; ep < episodes; ++ep) {
+    const std::uint64_t seed = seed_base + static_cast<std::uint64_t>(ep);
+    e->reset(seed, obs.data());
+    std::unique_ptr<env::VideoRecorder> rec;
+    auto* car = dynamic_cast<env::CarRacingEnv*>(e.get());
+    if (ep == 0 && !video.empty() && car)
+      rec = std::make_unique<env::VideoRecorder>(video, env::kVideoW, env::kVideoH, 50.0 / cfg.frame_skip);
+    while (true) {
+      model.load_obs(obs.data(), 1);
+      model.forward(false);
+      const float* row = model.policy_out().row(0).data();
+      if (spec.discrete()) {
+        env_act[0] = static_cast<float>(std::max_element(row, row + spec.num_actions) - row);
+      } else {
+        for (int j = 0; j < spec.action_dim; ++j)
+          act[j] = cfg.distribution == "tanh_gaussian" ? std::tanh(row[j]) : row[j];
+        to_env_action(spec, act.data(), env_act.data());
+      }
+      const env::EnvStep r = e->step(env_act.data(), obs.data());
+      if (rec) rec->add(car->car_racing().render_frame());
+      if (r.episode_done) {
+        res.returns.push_back(r.episode_return);
+        res.lengths.push_back(r.episode_length);
+        res.lap_finished.push_back(r.lap_finished.value_or(false));
+        res.seeds.push_back(seed);
+        break;
+      }
+    }
+    if (rec) rec->close();
+  }
+  return res;
+}
+
+}  // namespace kerb::ppo

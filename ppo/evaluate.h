@@ -1,0 +1,32 @@
+#pragma once
+// Evaluation on held-out tracks with the deterministic policy (the Gaussian's mean, clipped or
+// squashed; the categorical's argmax), on an env with no training aids: the env's true reward.
+#include <string>
+#include <vector>
+
+#include "env/env.h"
+#include "ppo/actor_critic.h"
+#include "ppo/config.h"
+
+namespace kerb::ppo {
+
+struct EvalResult {
+  std::vector<double> returns;
+  std::vector<int> lengths;
+  std::vector<bool> lap_finished;
+  std::vector<std::uint64_t> seeds;
+  double mean() const;
+  double std() const;
+  double lap_rate() const;
+};
+
+// The training env of a config (with its training aids) or the evaluation env (without).
+std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation);
+// Maps a normalised action in [-1, 1]^d (already squashed or clipped) to the env's bounds.
+void to_env_action(const env::EnvSpec& spec, const float* a, float* out);
+
+// Episodes on seeds seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first episode.
+EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
+                    const std::string& video = "");
+
+}  // namespace kerb::ppo

@@ -1,0 +1,587 @@
+#include "ppo/trainer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Core>
+#include <box2d/b2_common.h>
+#include <fmt/format.h>
+#include <opencv2/core/version.hpp>
+
+#include "env/file_io.h"
+#include "env/vector_env.h"
+#include "optim/adam.h"
+#include "optim/clip.h"
+#include "optim/schedule.h"
+#include "ppo/actor_critic.h"
+#include "ppo/distributions.h"
+#include "ppo/evaluate.h"
+#include "ppo/gae.h"
+#include "ppo/loss.h"
+#include "ppo/plot.h"
+
+namespace kerb::ppo {
+namespace fs = std::filesystem;
+using clock_type = std::chrono::steady_clock;
+
+namespace {
+
+constexpr char kCkptMagic[8] = {'K', 'E', 'R', 'B', 'C', 'K', 'P', '1'};
+
+std::string shell(const std::string& cmd) {
+  std::string out;
+  if (FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r")) {
+    char buf[256];
+    while (fgets(buf, sizeof buf, p)) out += buf;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+optim::AdamConfig adam_config(const PpoConfig& c) {
+  optim::AdamConfig a = optim::adam_preset(c.optimizer);
+  a.lr = c.lr;
+  if (c.beta1 >= 0) a.beta1 = c.beta1;
+  if (c.beta2 >= 0) a.beta2 = c.beta2;
+  if (c.eps > 0) a.eps = c.eps;
+  a.weight_decay = c.weight_decay;
+  return a;
+}
+
+// Keeps the header and the rows whose first column (the update) is <= last_update.
+void truncate_rows(const std::string& path, long last_update, bool jsonl) {
+  if (!fs::exists(path)) return;
+  std::ifstream f(path);
+  std::string line, out;
+  bool first = true;
+  while (std::getline(f, line)) {
+    if (first && !jsonl) {
+      out += line + "\n";
+      first = false;
+      continue;
+    }
+    first = false;
+    std::string num;
+    const std::size_t start = jsonl ? line.find(':') + 1 : 0;
+    for (std::size_t i = start; i < line.size() && (std::isdigit(static_cast<unsigned char>(line[i])) || line[i] == '-'); ++i)
+      num += line[i];
+    if (!num.empty() && std::stol(num) <= last_update) out += line + "\n";
+  }
+  env::write_file_atomic(path, out);
+}
+
+struct RunningStd {  // running variance of the discounted return (Gymnasium's NormalizeReward)
+  double mean = 0, var = 1, count = 1e-4;
+  void update(double x) {
+    const double delta = x - mean, tot = count + 1;
+    mean += delta / tot;
+    var = (var * count + delta * delta * count / tot) / tot;
+    count = tot;
+  }
+};
+
+}  // namespace
+
+struct Trainer::Impl {
+  PpoConfig cfg;
+  std::string dir;
+  RunInfo info;
+  std::unique_ptr<env::VectorEnv> envs;
+  env::EnvSpec spec;
+  std::unique_ptr<ActorCritic> model;
+  std::unique_ptr<optim::Adam> opt;
+  optim::Schedule sched;
+  std::mt19937_64 rng;
+  std::normal_distribution<float> normal{0.f, 1.f};
+  std::uniform_real_distribution<double> uniform{0.0, 1.0};
+  int N = 0, T = 0, aw = 1;
+  std::size_t ob = 0;
+  long num_updates = 0;
+
+  // rollout
+  std::vector<std::uint8_t> obs;
+  std::vector<float> actions, logp, values, rewards, final_values, adv, ret;
+  std::vector<unsigned char> term, trunc;
+  std::vector<float> env_actions;
+  // reward scaling
+  std::vector<double> disc_ret;
+  RunningStd ret_std;
+  // counters
+  long update = 0, global_step = 0, episodes = 0, next_eval = 0, next_ckpt = 0;
+  double elapsed_before = 0;
+  std::deque<double> recent;
+  double last_eval = NAN;
+  long last_eval_step = -1;
+  clock_type::time_point start, last_print;
+
+  Impl(PpoConfig c, std::string d, RunInfo i) : cfg(std::move(c)), dir(std::move(d)), info(std::move(i)) {}
+
+  void build() {
+    Eigen::setNbThreads(cfg.threads);
+    N = cfg.num_envs;
+    T = cfg.rollout_steps;
+    const PpoConfig c = cfg;
+    envs = std::make_unique<env::VectorEnv>(N, [c](int) { return make_env(c, false); }, cfg.threads);
+    spec = envs->spec();
+    if (cfg.env == "carracing" && spec.discrete() == cfg.continuous) throw std::logic_error("spec mismatch");
+    model = std::make_unique<ActorCritic>(spec, cfg);
+    opt = std::make_unique<optim::Adam>(model->params().size(), adam_config(cfg));
+    aw = spec.discrete() ? 1 : spec.action_dim;
+    ob = spec.obs_bytes();
+    num_updates = (cfg.total_steps + static_cast<long>(N) * T - 1) / (static_cast<long>(N) * T);
+    sched = {optim::parse_schedule(cfg.lr_schedule), cfg.lr, num_updates};
+    obs.assign(ob * N * T, 0);
+    actions.assign(static_cast<std::size_t>(N) * T * aw, 0.f);
+    for (auto* v : {&logp, &values, &rewards, &final_values, &adv, &ret}) v->assign(static_cast<std::size_t>(N) * T, 0.f);
+    term.assign(static_cast<std::size_t>(N) * T, 0);
+    trunc.assign(static_cast<std::size_t>(N) * T, 0);
+    env_actions.assign(static_cast<std::size_t>(N) * aw, 0.f);
+    disc_ret.assign(N, 0.0);
+    rng.seed(cfg.seed * 1000003 + 17);
+  }
+
+  void write_metadata() {
+    fs::create_directories(dir);
+    env::write_file_atomic(dir + "/config.yaml", to_yaml(cfg));
+    const std::string commit = shell("git -C " + std::string(KERB_SOURCE_DIR) + " rev-parse HEAD");
+    const std::string dirty = shell("git -C " + std::string(KERB_SOURCE_DIR) + " status --porcelain --untracked-files=no");
+    std::string json = "{\n";
+    json += "  \"command\": \"" + info.command + "\",\n";
+    json += "  \"commit\": \"" + (commit.empty() ? std::string("unknown") : commit) + "\",\n";
+    json += std::string("  \"dirty\": ") + (dirty.empty() ? "false" : "true") + ",\n";
+    json += fmt::format("  \"versions\": {{\"eigen\": \"{}.{}.{}\", \"opencv\": \"{}\", \"box2d\": \"{}.{}.{}\", "
+                        "\"compiler\": \"{}\"}},\n",
+                        EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, CV_VERSION, b2_version.major,
+                        b2_version.minor, b2_version.revision, __VERSION__);
+    json += fmt::format("  \"model\": \"{}\",\n", model->describe());
+    json += fmt::format("  \"hardware_threads\": {}\n}}\n", std::thread::hardware_concurrency());
+    env::write_file_atomic(dir + "/run.json", json);
+  }
+
+  void open_logs(bool fresh) {
+    if (!fresh) return;
+    env::write_file_atomic(dir + "/updates.csv",
+                           "update,step,time_s,steps_per_s,lr,policy_loss,value_loss,entropy,approx_kl,clip_frac,"
+                           "explained_variance,grad_norm,update_norm,max_step_over_lr,frac_step_exceeds_lr,"
+                           "epochs_done,recent_return,episodes\n");
+    env::write_file_atomic(dir + "/updates.jsonl", "");
+    env::write_file_atomic(dir + "/episodes.csv", "update,step,env,return,length,lap_finished\n");
+    env::write_file_atomic(dir + "/eval.csv", "update,step,mean,std,min,max,lap_rate,episodes\n");
+  }
+
+  static void append(const std::string& path, const std::string& line) {
+    std::ofstream f(path, std::ios::app);
+    f << line;
+    if (!f) throw std::runtime_error("cannot append to '" + path + "' (disk full?)");
+  }
+
+  double elapsed() const { return elapsed_before + std::chrono::duration<double>(clock_type::now() - start).count(); }
+
+  // Samples actions for the observation rows at obs_row, writing u, log p and V.
+  void act(const std::uint8_t* obs_rows, float* u, float* lp, float* v) {
+    model->load_obs(obs_rows, N);
+    model->forward(false);
+    const Matf& pi = model->policy_out();
+    const int A = model->action_dim();
+    for (int i = 0; i < N; ++i) {
+      const float* row = pi.row(i).data();
+      float* ui = u + static_cast<std::size_t>(i) * aw;
+      if (spec.discrete()) {
+        const double lse = log_sum_exp(row, A);
+        double x = uniform(rng), acc = 0;
+        int k = A - 1;
+        for (int j = 0; j < A; ++j) {
+          acc += std::exp(row[j] - lse);
+          if (x < acc) {
+            k = j;
+            break;
+          }
+        }
+        ui[0] = static_cast<float>(k);
+        env_actions[i] = static_cast<float>(k);
+      } else {
+        const auto ls = model->log_std();
+        float a[16];
+        for (int j = 0; j < A; ++j) {
+          ui[j] = row[j] + std::exp(ls[j]) * normal(rng);
+          a[j] = cfg.distribution == "tanh_gaussian" ? std::tanh(ui[j]) : std::clamp(ui[j], -1.f, 1.f);
+        }
+        to_env_action(spec, a, env_actions.data() + static_cast<std::size_t>(i) * aw);
+      }
+      lp[i] = static_cast<float>(policy_log_prob(*model, row, ui));
+      v[i] = model->values()(i, 0);
+    }
+  }
+
+  void collect() {
+    std::vector<int> truncated_envs;
+    for (int t = 0; t < T; ++t) {
+      const std::size_t k0 = static_cast<std::size_t>(t) * N;
+      std::memcpy(obs.data() + k0 * ob, envs->obs(), ob * N);
+      act(obs.data() + k0 * ob, actions.data() + k0 * aw, logp.data() + k0, values.data() + k0);
+      envs->step(env_actions.data());
+      global_step += N;
+      truncated_envs.clear();
+      for (int i = 0; i < N; ++i) {
+        const env::EnvStep& r = envs->results()[i];
+        double rew = r.reward;
+        if (cfg.scale_rewards) {
+          disc_ret[i] = disc_ret[i] * cfg.gamma + r.reward;
+          ret_std.update(disc_ret[i]);
+          rew = r.reward / std::sqrt(ret_std.var + 1e-8);
+        }
+        rewards[k0 + i] = static_cast<float>(rew);
+        term[k0 + i] = r.terminated;
+        trunc[k0 + i] = r.truncated && !r.terminated;
+        if (r.terminated || r.truncated) disc_ret[i] = 0;
+        if (r.truncated && !r.terminated) truncated_envs.push_back(i);
+        if (r.episode_done) {
+          ++episodes;
+          recent.push_back(r.episode_return);
+          if (recent.size() > 20) recent.pop_front();
+          append(dir + "/episodes.csv", fmt::format("{},{},{},{:.4f},{},{}\n", update, global_step, i, r.episode_return,
+                                                    r.episode_length, int(r.lap_finished.value_or(false))));
+        }
+      }
+      if (!truncated_envs.empty()) {  // V(final observation) for the time-limit bootstrap
+        std::vector<std::uint8_t> fo(ob * truncated_envs.size());
+        for (std::size_t j = 0; j < truncated_envs.size(); ++j)
+          std::memcpy(fo.data() + j * ob, envs->final_obs(truncated_envs[j]), ob);
+        model->load_obs(fo.data(), static_cast<int>(truncated_envs.size()));
+        model->forward(false);
+        for (std::size_t j = 0; j < truncated_envs.size(); ++j)
+          final_values[k0 + truncated_envs[j]] = model->values()(static_cast<Eigen::Index>(j), 0);
+      }
+    }
+  }
+
+  struct UpdateStats {
+    LossStats loss;
+    optim::StepDiagnostics diag;
+    double grad_norm = 0, explained_var = 0;
+    int epochs_done = 0, minibatches = 0;
+    bool nonfinite = false;
+    std::string nonfinite_what;
+  };
+
+  UpdateStats learn() {
+    std::vector<float> last_v(N);
+    model->load_obs(envs->obs(), N);
+    model->forward(false);
+    for (int i = 0; i < N; ++i) last_v[i] = model->values()(i, 0);
+    GaeInput g{T, N, rewards.data(), values.data(), term.data(), trunc.data(), final_values.data(), last_v.data(),
+               cfg.gamma, cfg.gae_lambda};
+    compute_gae(g, adv.data(), ret.data());
+
+    UpdateStats st;
+    const int B = N * T, mb = B / cfg.minibatches;
+    std::vector<int> idx(B);
+    std::iota(idx.begin(), idx.end(), 0);
+    std::vector<std::uint8_t> mobs(ob * mb);
+    std::vector<float> mact(static_cast<std::size_t>(mb) * aw), mlogp(mb), madv(mb), mret(mb), mval(mb);
+    const LossConfig lc{cfg.clip, cfg.value_coef, cfg.entropy_coef, cfg.clip_value};
+    for (int epoch = 0; epoch < cfg.epochs; ++epoch) {
+      std::shuffle(idx.begin(), idx.end(), rng);
+      bool stop = false;
+      for (int m = 0; m + mb <= B; m += mb) {
+        for (int j = 0; j < mb; ++j) {
+          const int k = idx[m + j];
+          std::memcpy(mobs.data() + j * ob, obs.data() + static_cast<std::size_t>(k) * ob, ob);
+          std::memcpy(mact.data() + static_cast<std::size_t>(j) * aw, actions.data() + static_cast<std::size_t>(k) * aw,
+                      sizeof(float) * aw);
+          mlogp[j] = logp[k], madv[j] = adv[k], mret[j] = ret[k], mval[j] = values[k];
+        }
+        if (cfg.norm_adv && mb > 1) {
+          double mean = 0, var = 0;
+          for (float a : madv) mean += a;
+          mean /= mb;
+          for (float a : madv) var += (a - mean) * (a - mean);
+          const double sd = std::sqrt(var / (mb - 1));
+          for (float& a : madv) a = static_cast<float>((a - mean) / (sd + 1e-8));
+        }
+        model->zero_grad();
+        const Minibatch batch{mb, mobs.data(), mact.data(), mlogp.data(), madv.data(), mret.data(), mval.data()};
+        const LossStats ls = ppo_loss(*model, batch, lc, true);
+        const double gn = cfg.max_grad_norm > 0 ? optim::clip_grad_norm(model->grads(), cfg.max_grad_norm)
+                                                : optim::global_norm(model->grads());
+        if (!std::isfinite(ls.loss) || !std::isfinite(gn)) {
+          st.nonfinite = true;
+          st.nonfinite_what = fmt::format("loss {} (policy {}, value {}), gradient norm {} at update {}, epoch {}",
+                                          ls.loss, ls.policy_loss, ls.value_loss, gn, update, epoch);
+          return st;
+        }
+        const optim::StepDiagnostics d = opt->step(model->params(), model->grads());
+        ++st.minibatches;
+        st.loss.policy_loss += ls.policy_loss, st.loss.value_loss += ls.value_loss, st.loss.entropy += ls.entropy;
+        st.loss.approx_kl += ls.approx_kl, st.loss.clip_frac += ls.clip_frac;
+        st.grad_norm += gn;
+        st.diag.update_norm += d.update_norm;
+        st.diag.max_step_over_lr = std::max(st.diag.max_step_over_lr, d.max_step_over_lr);
+        st.diag.frac_step_exceeds_lr += d.frac_step_exceeds_lr;
+        if (cfg.target_kl > 0 && ls.approx_kl > cfg.target_kl) {
+          stop = true;
+          break;
+        }
+      }
+      st.epochs_done = epoch + 1;
+      if (stop) break;
+    }
+    const double n = std::max(1, st.minibatches);
+    st.loss.policy_loss /= n, st.loss.value_loss /= n, st.loss.entropy /= n, st.loss.approx_kl /= n;
+    st.loss.clip_frac /= n, st.grad_norm /= n, st.diag.update_norm /= n, st.diag.frac_step_exceeds_lr /= n;
+    double mr = 0, vr = 0, md = 0, vd = 0;
+    for (int k = 0; k < B; ++k) mr += ret[k], md += ret[k] - values[k];
+    mr /= B, md /= B;
+    for (int k = 0; k < B; ++k) vr += (ret[k] - mr) * (ret[k] - mr), vd += (ret[k] - values[k] - md) * (ret[k] - values[k] - md);
+    st.explained_var = vr > 0 ? 1 - vd / vr : NAN;
+    return st;
+  }
+
+  double recent_return() const {
+    if (recent.empty()) return NAN;
+    return std::accumulate(recent.begin(), recent.end(), 0.0) / recent.size();
+  }
+
+  void log_update(const UpdateStats& s, double sps) {
+    const double time = elapsed();
+    const auto& l = s.loss;
+    append(dir + "/updates.csv",
+           fmt::format("{},{},{:.2f},{:.1f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},"
+                       "{:.4f},{}\n",
+                       update, global_step, time, sps, opt->lr(), l.policy_loss, l.value_loss, l.entropy, l.approx_kl,
+                       l.clip_frac, s.explained_var, s.grad_norm, s.diag.update_norm, s.diag.max_step_over_lr,
+                       s.diag.frac_step_exceeds_lr, s.epochs_done, recent_return(), episodes));
+    auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); };
+    append(dir + "/updates.jsonl",
+           fmt::format("{{\"update\":{},\"step\":{},\"time_s\":{:.2f},\"steps_per_s\":{:.1f},\"lr\":{},\"policy_loss\":{},"
+                       "\"value_loss\":{},\"entropy\":{},\"approx_kl\":{},\"clip_frac\":{},\"explained_variance\":{},"
+                       "\"grad_norm\":{},\"update_norm\":{},\"max_step_over_lr\":{},\"frac_step_exceeds_lr\":{},"
+                       "\"recent_return\":{},\"episodes\":{}}}\n",
+                       update, global_step, time, sps, num(opt->lr()), num(l.policy_loss), num(l.value_loss),
+                       num(l.entropy), num(l.approx_kl), num(l.clip_frac), num(s.explained_var), num(s.grad_norm),
+                       num(s.diag.update_norm), num(s.diag.max_step_over_lr), num(s.diag.frac_step_exceeds_lr),
+                       num(recent_return()), episodes));
+  }
+
+  void run_eval() {
+    const EvalResult e = evaluate(*model, cfg, cfg.eval_episodes, cfg.eval_seed);
+    last_eval = e.mean();
+    last_eval_step = global_step;
+    double mn = 1e300, mx = -1e300;
+    for (double r : e.returns) mn = std::min(mn, r), mx = std::max(mx, r);
+    append(dir + "/eval.csv", fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{}\n", update, global_step, e.mean(),
+                                          e.std(), mn, mx, e.lap_rate(), e.returns.size()));
+    plot();
+  }
+
+  void plot() {
+    Series ev{"eval (held-out tracks, deterministic)", {}, {}, {200, 60, 30}, 2, {}, {}};
+    std::ifstream f(dir + "/eval.csv");
+    std::string line;
+    std::getline(f, line);
+    while (std::getline(f, line)) {
+      std::stringstream ss(line);
+      std::string cell;
+      std::vector<double> v;
+      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+      if (v.size() < 4) continue;
+      ev.x.push_back(v[1]), ev.y.push_back(v[2]), ev.y_lo.push_back(v[2] - v[3]), ev.y_hi.push_back(v[2] + v[3]);
+    }
+    Series tr{"training episodes (moving mean of 20)", {}, {}, {60, 160, 60}, 1, {}, {}};
+    std::ifstream g(dir + "/episodes.csv");
+    std::getline(g, line);
+    std::deque<double> win;
+    while (std::getline(g, line)) {
+      std::stringstream ss(line);
+      std::string cell;
+      std::vector<double> v;
+      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+      if (v.size() < 4) continue;
+      win.push_back(v[3]);
+      if (win.size() > 20) win.pop_front();
+      tr.x.push_back(v[1]), tr.y.push_back(std::accumulate(win.begin(), win.end(), 0.0) / win.size());
+    }
+    write_line_plot(dir + "/curve.png", fmt::format("PPO on {} ({}), seed {}", cfg.env, cfg.optimizer, cfg.seed),
+                    "agent steps", "return", {tr, ev});
+  }
+
+  void checkpoint() {
+    std::ostringstream out(std::ios::binary);
+    out.write(kCkptMagic, sizeof kCkptMagic);
+    const std::string yaml = to_yaml(cfg);
+    auto put_str = [&](const std::string& s) {
+      const std::uint64_t n = s.size();
+      out.write(reinterpret_cast<const char*>(&n), sizeof n);
+      out.write(s.data(), static_cast<std::streamsize>(n));
+    };
+    auto put = [&](auto v) { out.write(reinterpret_cast<const char*>(&v), sizeof v); };
+    put_str(yaml);
+    put(update), put(global_step), put(episodes), put(next_eval), put(next_ckpt), put(elapsed()), put(last_eval), put(last_eval_step);
+    std::ostringstream r;
+    r << rng << ' ' << normal << ' ' << uniform;
+    put_str(r.str());
+    put(ret_std.mean), put(ret_std.var), put(ret_std.count);
+    for (double d : disc_ret) put(d);
+    put(static_cast<std::uint64_t>(recent.size()));
+    for (double d : recent) put(d);
+    model->save(out);
+    opt->save_state(out);
+    envs->save_state(out);
+    env::write_file_atomic(dir + "/checkpoint.bin", out.str());
+    std::ostringstream weights(std::ios::binary);
+    model->save(weights);
+    env::write_file_atomic(dir + "/model.bin", weights.str());  // what ppo-eval and results/ use
+  }
+
+  void restore() {
+    std::ifstream in(dir + "/checkpoint.bin", std::ios::binary);
+    if (!in) throw std::runtime_error("--resume: no checkpoint.bin in '" + dir + "'");
+    auto fail = [&](const std::string& what) {
+      throw std::runtime_error(dir + "/checkpoint.bin: " + what + "; the run cannot resume from it");
+    };
+    char magic[8];
+    if (!in.read(magic, 8) || std::memcmp(magic, kCkptMagic, 8) != 0) fail("not a Kerb checkpoint");
+    auto get_str = [&] {
+      std::uint64_t n = 0;
+      if (!in.read(reinterpret_cast<char*>(&n), sizeof n) || n > (1u << 24)) fail("truncated or corrupted");
+      std::string s(n, '\0');
+      if (!in.read(s.data(), static_cast<std::streamsize>(n))) fail("truncated");
+      return s;
+    };
+    auto get = [&](auto& v) {
+      if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) fail("truncated");
+    };
+    const std::string yaml = get_str();
+    const std::string now = to_yaml(cfg);
+    if (yaml != now) {
+      std::stringstream a(yaml), b(now);
+      std::string la, lb;
+      while (std::getline(a, la) && std::getline(b, lb))
+        if (la != lb) fail("it was made with '" + la + "' but the config now says '" + lb + "'");
+      fail("its config differs from the current one");
+    }
+    double el = 0;
+    get(update), get(global_step), get(episodes), get(next_eval), get(next_ckpt), get(el), get(last_eval), get(last_eval_step);
+    elapsed_before = el;
+    std::istringstream r(get_str());
+    r >> rng >> normal >> uniform;
+    get(ret_std.mean), get(ret_std.var), get(ret_std.count);
+    for (double& d : disc_ret) get(d);
+    std::uint64_t nr = 0;
+    get(nr);
+    recent.clear();
+    for (std::uint64_t i = 0; i < nr; ++i) {
+      double d;
+      get(d);
+      recent.push_back(d);
+    }
+    try {
+      model->load(in);
+      opt->load_state(in);
+      envs->load_state(in);
+    } catch (const std::runtime_error& e) {
+      fail(e.what());
+    }
+    for (const char* f : {"/updates.csv", "/episodes.csv", "/eval.csv"}) truncate_rows(dir + f, update, false);
+    truncate_rows(dir + "/updates.jsonl", update, true);
+  }
+
+  void progress(double sps, bool force) {
+    const auto now = clock_type::now();
+    if (!force && std::chrono::duration<double>(now - last_print).count() < 10) return;
+    last_print = now;
+    const double frac = std::min(1.0, static_cast<double>(global_step) / cfg.total_steps);
+    const double eta = sps > 0 ? (cfg.total_steps - global_step) / sps : 0;
+    const std::string line = fmt::format("step {:>9}/{} ({:5.1f}%) | {:6.0f} steps/s | return(20) {:8.2f} | eval {:8.2f} | ETA {:.0f} min",
+                                         global_step, cfg.total_steps, 100 * frac, sps, recent_return(), last_eval, eta / 60);
+    if (isatty(fileno(stdout))) {
+      const int w = 20, filled = static_cast<int>(frac * w);
+      std::cout << "\r[" << std::string(filled, '=') << std::string(w - filled, ' ') << "] " << line << std::flush;
+    } else {
+      std::cout << line << std::endl;
+    }
+  }
+
+  int run(bool resume, long stop_after) {
+    build();
+    fs::create_directories(dir);
+    if (resume) {
+      restore();
+      std::cout << fmt::format("resumed '{}' at update {} (step {})\n", dir, update, global_step);
+    } else {
+      envs->reset(cfg.seed * 1000);  // training tracks: seed*1000 + i + k*num_envs
+      next_eval = cfg.eval_every;
+      next_ckpt = cfg.checkpoint_every;
+      open_logs(true);
+    }
+    write_metadata();
+    std::cout << fmt::format("ppo-train: {} {} | {} | {} envs x {} steps, {} epochs x {} minibatches | {} | out {}\n",
+                             cfg.env, spec.discrete() ? "discrete" : "continuous", model->describe(), N, T, cfg.epochs,
+                             cfg.minibatches, cfg.optimizer, dir);
+    start = last_print = clock_type::now();
+    while (update < num_updates) {
+      const auto t0 = clock_type::now();
+      opt->set_lr(std::max(sched.at(update), 1e-12));
+      collect();
+      const UpdateStats st = learn();
+      if (st.nonfinite) {
+        std::cerr << "\nppo-train: stopped: non-finite " << st.nonfinite_what
+                  << ". The last good checkpoint is kept in " << dir << "/checkpoint.bin; lower lr or max_grad_norm "
+                  << "and resume, or restart.\n";
+        return 3;
+      }
+      ++update;
+      const double sps = static_cast<double>(N) * T / std::chrono::duration<double>(clock_type::now() - t0).count();
+      log_update(st, sps);
+      if (cfg.eval_every > 0 && global_step >= next_eval) {
+        run_eval();
+        while (next_eval <= global_step) next_eval += cfg.eval_every;
+      }
+      if (cfg.checkpoint_every > 0 && global_step >= next_ckpt) {
+        checkpoint();
+        while (next_ckpt <= global_step) next_ckpt += cfg.checkpoint_every;
+      }
+      progress(sps, false);
+      if (stop_after > 0 && global_step >= stop_after && update < num_updates) {
+        checkpoint();
+        std::cout << fmt::format("\nppo-train: paused at step {} (--stop-after); continue with --resume {}\n",
+                                 global_step, dir);
+        return 0;
+      }
+    }
+    if (last_eval_step != global_step) run_eval();
+    checkpoint();
+    progress(0, true);
+    std::cout << fmt::format("\nppo-train: done: {} steps in {:.1f} min; final eval {:.2f} over {} held-out tracks\n",
+                             global_step, elapsed() / 60, last_eval, cfg.eval_episodes);
+    return 0;
+  }
+};
+
+Trainer::Trainer(PpoConfig cfg, std::string out_dir, RunInfo info) : impl_(new Impl(std::move(cfg), std::move(out_dir), std::move(info))) {
+  validate(impl_->cfg);
+}
+Trainer::~Trainer() { delete impl_; }
+int Trainer::run(bool resume, long stop_after) { return impl_->run(resume, stop_after); }
+
+PpoConfig load_run_config(const std::string& dir) {
+  PpoConfig c;
+  apply_yaml_file(c, dir + "/config.yaml");
+  validate(c);
+  return c;
+}
+
+}  // namespace kerb::ppo

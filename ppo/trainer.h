@@ -1,0 +1,40 @@
+#pragma once
+// One PPO run, in the order the algorithm is stated: collect a rollout from the vector env with the
+// sampling policy, compute GAE (bootstrapping truncated episodes from their final observation),
+// then epochs x shuffled minibatches of the clipped objective with per-minibatch advantage
+// normalisation, global-norm clipping and the configured optimizer; linear LR annealing; periodic
+// evaluation on held-out tracks; atomic checkpoints that resume bit for bit.
+//
+// The run directory holds: config.yaml (resolved), run.json (command, commit, versions),
+// updates.csv and updates.jsonl (per-update metrics), episodes.csv (training episodes, true
+// return), eval.csv (learning curve on held-out tracks), checkpoint.bin, and curve.png.
+#include <string>
+
+#include "ppo/config.h"
+
+namespace kerb::ppo {
+
+struct RunInfo {
+  std::string command;  // how the run was started, for run.json
+};
+
+class Trainer {
+ public:
+  Trainer(PpoConfig cfg, std::string out_dir, RunInfo info);
+  ~Trainer();
+  // Starts fresh, or continues from out_dir/checkpoint.bin when resume is set. stop_after > 0
+  // checkpoints and returns once that many agent steps are done (a long run split over sessions;
+  // --resume continues it exactly). Returns 0 on success, 3 when the run stopped on a non-finite
+  // loss or gradient.
+  int run(bool resume, long stop_after = 0);
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+// Loads config.yaml + checkpoint.bin of a run directory into a model, for ppo-eval.
+class ActorCritic;
+PpoConfig load_run_config(const std::string& dir);
+
+}  // namespace kerb::ppo
