@@ -44,8 +44,8 @@ struct PpoConfig {
   double log_std_init = -0.5;
   // network
   std::string trunk = "nature";  // nature | mlp
-  double cnn_width = 1.0;
-  int hidden = 512;
+  double cnn_width = 0.5;  // half-width Nature CNN: 4x fewer FLOPs, what 2 cores can train in an hour
+  int hidden = 256;
   std::vector<int> mlp_hidden = {64, 64};
   bool shared_trunk = true;
   // optimizer

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include <Eigen/Core>
+#include <omp.h>
 #include <box2d/b2_common.h>
 #include <fmt/format.h>
 #include <opencv2/core/version.hpp>
@@ -131,6 +132,7 @@ struct Trainer::Impl {
 
   void build() {
     Eigen::setNbThreads(cfg.threads);
+    omp_set_num_threads(cfg.threads);
     N = cfg.num_envs;
     T = cfg.rollout_steps;
     const PpoConfig c = cfg;

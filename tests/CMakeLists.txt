@@ -31,3 +31,12 @@ gtest_discover_tests(kerb_optim_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 add_executable(kerb_nn_tests unit/nn/test_layers.cpp unit/nn/test_weights.cpp)
 target_link_libraries(kerb_nn_tests PRIVATE kerb_nn kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_nn_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(kerb_ppo_tests
+  unit/ppo/test_gae_distributions.cpp
+  unit/ppo/test_loss.cpp
+  unit/ppo/test_config.cpp
+  unit/ppo/test_training.cpp
+)
+target_link_libraries(kerb_ppo_tests PRIVATE kerb_ppo kerb_flags GTest::gtest_main)
+gtest_discover_tests(kerb_ppo_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -116,6 +116,7 @@ class Conv2d final : public Layer<T> {
     for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
       const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
       prepare(m);
+#pragma omp parallel for schedule(static) if (m > 1)
       for (int j = 0; j < m; ++j) im2col(x.row(n0 + j).data(), j);
       out_.noalias() = w * col_;
       for (int j = 0; j < m; ++j) {
@@ -133,6 +134,7 @@ class Conv2d final : public Layer<T> {
     for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
       const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
       prepare(m);
+#pragma omp parallel for schedule(static) if (m > 1)
       for (int j = 0; j < m; ++j) {
         im2col(x.row(n0 + j).data(), j);  // recomputed rather than kept: cheap next to the GEMMs
         out_.middleCols(j * hw, hw) = Eigen::Map<const Mat<T>>(dy.row(n0 + j).data(), o_, hw);
@@ -141,6 +143,7 @@ class Conv2d final : public Layer<T> {
       gb += out_.rowwise().sum();
       if (dx) {
         dcol_.noalias() = w.transpose() * out_;
+#pragma omp parallel for schedule(static) if (m > 1)
         for (int j = 0; j < m; ++j) col2im(dx->row(n0 + j).data(), j);
       }
     }

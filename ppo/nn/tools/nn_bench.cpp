@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <omp.h>
 #include <fmt/format.h>
 
 #include "optim/adam.h"
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--reps", reps, "timed repetitions per figure (median)")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   Eigen::setNbThreads(threads);
+  omp_set_num_threads(threads);
 
   const int n = 1024;
   nn::Mat<float> a = nn::Mat<float>::Random(n, n), b = nn::Mat<float>::Random(n, n), c(n, n);

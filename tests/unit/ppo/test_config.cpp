@@ -1,0 +1,59 @@
+// The config registry: YAML and --set share one set of keys; errors name the key or the line.
+#include <gtest/gtest.h>
+
+#include "ppo/config.h"
+
+using namespace kerb::ppo;
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(Config, RoundTripThroughYaml) {
+  PpoConfig a = defaults_for("pendulum");
+  a.lr = 1.25e-4;
+  a.mlp_hidden = {32, 16};
+  a.optimizer = "nonstationary_adam";
+  PpoConfig b;
+  apply_yaml_text(b, to_yaml(a), "test");
+  EXPECT_EQ(to_yaml(a), to_yaml(b));
+}
+
+TEST(Config, ErrorsNameTheKeyOrLine) {
+  PpoConfig c;
+  EXPECT_NE(error_of([&] { set_key(c, "learning_rat", "1"); }).find("unknown config key 'learning_rat'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { set_key(c, "gama", "0.9"); }).find("did you mean 'gamma'"), std::string::npos);
+  EXPECT_NE(error_of([&] { set_key(c, "epochs", "two"); }).find("'epochs': 'two' is not an integer"), std::string::npos);
+  EXPECT_NE(error_of([&] { set_key(c, "norm_adv", "maybe"); }).find("true or false"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_yaml_text(c, "lr: 1e-4\nbogus: 3\n", "run.yaml"); }).find("run.yaml:2"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { apply_yaml_text(c, "lr: [1, 2\n", "run.yaml"); }).find("malformed YAML"), std::string::npos);
+  c = PpoConfig{};
+  c.gamma = 1.5;
+  EXPECT_NE(error_of([&] { validate(c); }).find("'gamma'"), std::string::npos);
+  c = PpoConfig{};
+  c.optimizer = "adamw";
+  EXPECT_NE(error_of([&] { validate(c); }).find("'optimizer'"), std::string::npos);
+  c = defaults_for("pendulum");
+  c.trunk = "nature";
+  EXPECT_NE(error_of([&] { validate(c); }).find("must be mlp for pendulum"), std::string::npos);
+  EXPECT_EQ(error_of([&] { validate(defaults_for("carracing")); }), "no error");
+  EXPECT_EQ(error_of([&] { validate(defaults_for("pendulum")); }), "no error");
+}
+
+TEST(Config, LongsAcceptScientificAndUnderscores) {
+  PpoConfig c;
+  set_key(c, "total_steps", "2e6");
+  EXPECT_EQ(c.total_steps, 2000000);
+  set_key(c, "total_steps", "1_000_000");
+  EXPECT_EQ(c.total_steps, 1000000);
+  EXPECT_THROW(set_key(c, "total_steps", "1.5"), std::invalid_argument);
+}

@@ -1,0 +1,117 @@
+// GAE against hand computation with both kinds of episode end, and the policy distributions'
+// log-probs, entropies and derivatives against closed forms and finite differences.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "ppo/distributions.h"
+#include "ppo/gae.h"
+
+using namespace kerb::ppo;
+
+TEST(Gae, HandComputedWithTerminationAndTruncation) {
+  // One env, 4 steps: step 1 terminates, step 3 is truncated (time limit) with V(final) = 2.
+  const float r[4] = {1, 2, 3, 4}, v[4] = {0.5f, 1.0f, 1.5f, 0.25f};
+  const unsigned char term[4] = {0, 1, 0, 0}, trunc[4] = {0, 0, 0, 1};
+  const float fin[4] = {0, 0, 0, 2.0f}, last[1] = {100.f};  // last is ignored: the row ended
+  const double g = 0.9, l = 0.8;
+  float adv[4], ret[4];
+  compute_gae(GaeInput{4, 1, r, v, term, trunc, fin, last, g, l}, adv, ret);
+  const double d3 = 4 + g * 2.0 - 0.25;        // bootstraps from the final observation
+  const double d2 = 3 + g * 0.25 - 1.5;
+  const double a3 = d3, a2 = d2 + g * l * a3;
+  const double d1 = 2 - 1.0;                   // terminated: no bootstrap, chain cut
+  const double d0 = 1 + g * 1.0 - 0.5;
+  const double a1 = d1, a0 = d0 + g * l * a1;
+  EXPECT_NEAR(adv[3], a3, 1e-6);
+  EXPECT_NEAR(adv[2], a2, 1e-6);
+  EXPECT_NEAR(adv[1], a1, 1e-6);
+  EXPECT_NEAR(adv[0], a0, 1e-6);
+  EXPECT_NEAR(ret[0], a0 + 0.5, 1e-6);
+  // Without the truncation the last row bootstraps from last_values.
+  const unsigned char none[4] = {0, 0, 0, 0};
+  compute_gae(GaeInput{4, 1, r, v, none, none, fin, last, g, l}, adv, ret);
+  EXPECT_NEAR(adv[3], 4 + g * 100 - 0.25, 1e-4);
+}
+
+TEST(Gae, EnvsAreIndependentColumns) {
+  // Two envs interleaved [t][i]: env 1's values must not leak into env 0's chain.
+  const float r[4] = {1, 10, 1, 10}, v[4] = {0, 5, 0, 5};
+  const unsigned char z[4] = {0, 0, 0, 0};
+  const float fin[4] = {0, 0, 0, 0}, last[2] = {0, 0};
+  float adv[4], ret[4];
+  compute_gae(GaeInput{2, 2, r, v, z, z, fin, last, 1.0, 1.0}, adv, ret);
+  EXPECT_NEAR(adv[2], 1, 1e-6);
+  EXPECT_NEAR(adv[0], 1 + 0 - 0 + adv[2], 1e-6);
+  EXPECT_NEAR(adv[3], 10 - 5, 1e-6);
+}
+
+TEST(Distributions, GaussianLogProbEntropyAndGradients) {
+  const float u[3] = {0.3f, -1.2f, 0.7f}, mu[3] = {0.1f, -0.5f, 1.0f}, ls[3] = {-0.5f, 0.2f, -1.0f};
+  double want = 0, h = 0;
+  for (int j = 0; j < 3; ++j) {
+    const double s = std::exp(double(ls[j]));
+    want += -std::pow((u[j] - mu[j]) / s, 2) / 2 - std::log(s) - 0.5 * std::log(2 * M_PI);
+    h += 0.5 * std::log(2 * M_PI * M_E * s * s);
+  }
+  EXPECT_NEAR(gaussian_log_prob(u, mu, ls, 3), want, 1e-6);  // float inputs
+  EXPECT_NEAR(gaussian_entropy(ls, 3), h, 1e-9);
+  float dmu[3] = {0, 0, 0};
+  double dls[3] = {0, 0, 0};
+  gaussian_log_prob_grad(u, mu, ls, 3, 1.0, dmu, dls);
+  for (int j = 0; j < 3; ++j) {
+    float m2[3] = {mu[0], mu[1], mu[2]}, l2[3] = {ls[0], ls[1], ls[2]};
+    const float e = 1e-3f;
+    m2[j] += e;
+    const double up = gaussian_log_prob(u, m2, ls, 3);
+    m2[j] -= 2 * e;
+    const double down = gaussian_log_prob(u, m2, ls, 3);
+    EXPECT_NEAR(dmu[j], (up - down) / (2 * e), 2e-3);
+    l2[j] += e;
+    const double lu = gaussian_log_prob(u, mu, l2, 3);
+    l2[j] -= 2 * e;
+    const double ld = gaussian_log_prob(u, mu, l2, 3);
+    EXPECT_NEAR(dls[j], (lu - ld) / (2 * e), 2e-3);
+  }
+}
+
+TEST(Distributions, TanhCorrectionIsTheLogJacobian) {
+  const float u[3] = {0.0f, 1.5f, -4.0f};
+  double want = 0;
+  for (float x : u) want += std::log(1 - std::pow(std::tanh(double(x)), 2));
+  EXPECT_NEAR(tanh_log_det(u, 3), want, 1e-9);
+  // log p(a) for a = tanh(u): the density of a integrates to 1 over (-1, 1) (1-D check).
+  const float mu = 0.4f, ls = -0.3f;
+  double integral = 0;
+  const int n = 200000;
+  for (int i = 1; i < n; ++i) {
+    const double a = -1 + 2.0 * i / n;
+    const float uu = static_cast<float>(std::atanh(a));
+    integral += std::exp(gaussian_log_prob(&uu, &mu, &ls, 1) - tanh_log_det(&uu, 1)) * (2.0 / n);
+  }
+  EXPECT_NEAR(integral, 1.0, 2e-3);
+}
+
+TEST(Distributions, CategoricalLogProbEntropyAndGradients) {
+  const float z[5] = {0.5f, -1.0f, 2.0f, 0.0f, 0.3f};
+  double lse = 0;
+  for (float x : z) lse += std::exp(double(x));
+  lse = std::log(lse);
+  EXPECT_NEAR(categorical_log_prob(z, 5, 2), 2.0 - lse, 1e-9);
+  double h = 0;
+  for (float x : z) h -= std::exp(x - lse) * (x - lse);
+  EXPECT_NEAR(categorical_entropy(z, 5), h, 1e-9);
+  float dz[5] = {0, 0, 0, 0, 0};
+  categorical_grads(z, 5, 2, 1.0, 0.5, dz);  // d(log p(2) + 0.5 H)/dz
+  for (int i = 0; i < 5; ++i) {
+    float zz[5];
+    std::copy(z, z + 5, zz);
+    const float e = 1e-3f;
+    zz[i] += e;
+    const double up = categorical_log_prob(zz, 5, 2) + 0.5 * categorical_entropy(zz, 5);
+    zz[i] -= 2 * e;
+    const double down = categorical_log_prob(zz, 5, 2) + 0.5 * categorical_entropy(zz, 5);
+    EXPECT_NEAR(dz[i], (up - down) / (2 * e), 2e-3) << i;
+  }
+}

@@ -1,0 +1,109 @@
+// PPO's loss: its gradient is zero where the clip is active, and the whole loss's gradient through
+// the actor-critic matches finite differences.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "env/pendulum.h"
+#include "ppo/actor_critic.h"
+#include "ppo/loss.h"
+
+using namespace kerb::ppo;
+
+namespace {
+
+struct Batch {
+  std::vector<float> obs, act, logp, adv, ret, val;
+  Minibatch mb(int n) {
+    return {n, reinterpret_cast<const std::uint8_t*>(obs.data()), act.data(), logp.data(), adv.data(), ret.data(),
+            val.data()};
+  }
+};
+
+PpoConfig small_cfg(bool shared) {
+  PpoConfig c = defaults_for("pendulum");
+  c.mlp_hidden = {8, 8};
+  c.shared_trunk = shared;
+  c.seed = 3;
+  return c;
+}
+
+// A batch whose old log-probs sit `offset` away from the current policy's.
+Batch make_batch(ActorCritic& m, int n, double offset, std::uint64_t seed) {
+  std::mt19937 gen(static_cast<unsigned>(seed));
+  std::normal_distribution<float> nd;
+  Batch b;
+  b.obs.resize(3 * n);
+  for (auto& x : b.obs) x = nd(gen);
+  b.act.resize(n);
+  b.adv.resize(n);
+  b.ret.resize(n);
+  b.val.resize(n);
+  b.logp.resize(n);
+  m.load_obs(reinterpret_cast<const std::uint8_t*>(b.obs.data()), n);
+  m.forward(false);
+  for (int i = 0; i < n; ++i) {
+    b.act[i] = m.policy_out()(i, 0) + 0.5f * nd(gen);
+    b.logp[i] = static_cast<float>(policy_log_prob(m, m.policy_out().row(i).data(), &b.act[i]) + offset);
+    b.adv[i] = nd(gen);
+    b.val[i] = m.values()(i, 0) + 0.01f * nd(gen);
+    b.ret[i] = b.val[i] + nd(gen);
+  }
+  return b;
+}
+
+}  // namespace
+
+TEST(PpoLoss, GradientIsZeroWhereTheClipIsActive) {
+  kerb::env::Pendulum p;
+  PpoConfig cfg = small_cfg(false);
+  ActorCritic m(p.spec(), cfg);
+  // old log p far below the new one: ratio = e^1 > 1 + clip. With A > 0 the clipped term is the
+  // minimum, so the policy gets no gradient; with A < 0 the unclipped term is, and it does.
+  Batch b = make_batch(m, 16, -1.0, 1);
+  for (auto& a : b.adv) a = std::abs(a) + 0.1f;
+  LossConfig lc{0.2, 0.0, 0.0, false};  // no value or entropy terms
+  m.zero_grad();
+  const LossStats s = ppo_loss(m, b.mb(16), lc, true);
+  EXPECT_NEAR(s.clip_frac, 1.0, 1e-12);
+  double gsum = 0;
+  for (float g : m.grads()) gsum += std::abs(g);
+  EXPECT_EQ(gsum, 0.0);
+  for (auto& a : b.adv) a = -a;
+  m.zero_grad();
+  ppo_loss(m, b.mb(16), lc, true);
+  gsum = 0;
+  for (float g : m.grads()) gsum += std::abs(g);
+  EXPECT_GT(gsum, 1e-3);
+}
+
+TEST(PpoLoss, WholeLossGradientMatchesFiniteDifferences) {
+  for (bool shared : {false, true}) {
+    kerb::env::Pendulum p;
+    PpoConfig cfg = small_cfg(shared);
+    ActorCritic m(p.spec(), cfg);
+    Batch b = make_batch(m, 12, 0.05, 2);
+    const LossConfig lc{0.2, 0.5, 0.01, true};
+    m.zero_grad();
+    ppo_loss(m, b.mb(12), lc, true);
+    const std::vector<float> g(m.grads().begin(), m.grads().end());
+    auto params = m.params();
+    int checked = 0;
+    double worst = 0;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const float keep = params[i], h = 1e-2f;
+      params[i] = keep + h;
+      const double up = ppo_loss(m, b.mb(12), lc, false).loss;
+      params[i] = keep - h;
+      const double down = ppo_loss(m, b.mb(12), lc, false).loss;
+      params[i] = keep;
+      const double fd = (up - down) / (2 * h);
+      if (std::abs(fd) + std::abs(g[i]) < 1e-3) continue;  // too small for float differences
+      worst = std::max(worst, std::abs(fd - g[i]) / (std::abs(fd) + std::abs(g[i])));
+      ++checked;
+    }
+    EXPECT_GT(checked, 20) << "shared " << shared;
+    EXPECT_LT(worst, 3e-2) << "shared " << shared;  // float forward, h = 1e-2: O(h^2) + rounding
+  }
+}

@@ -1,0 +1,83 @@
+// Short seeded Pendulum runs: learning improves the held-out return, and a run paused and resumed
+// from its checkpoint ends bit for bit where the uninterrupted run ends.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "ppo/trainer.h"
+
+using namespace kerb::ppo;
+namespace fs = std::filesystem;
+
+namespace {
+PpoConfig quick() {
+  PpoConfig c = defaults_for("pendulum");
+  c.total_steps = 61440;
+  c.eval_every = 20480;
+  c.eval_episodes = 10;
+  c.checkpoint_every = 20480;
+  c.threads = 2;
+  return c;
+}
+std::string read(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+std::vector<double> eval_means(const fs::path& dir) {
+  std::ifstream f(dir / "eval.csv");
+  std::string line;
+  std::getline(f, line);
+  std::vector<double> out;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (int k = 0; k < 3; ++k) std::getline(ss, cell, ',');
+    out.push_back(std::stod(cell));
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Training, PendulumImprovesAndResumesBitForBit) {
+  const fs::path root = fs::temp_directory_path() / "kerb_training_test";
+  fs::remove_all(root);
+  const fs::path a = root / "straight", b = root / "paused";
+  ASSERT_EQ(Trainer(quick(), a.string(), {"test"}).run(false), 0);
+  const auto means = eval_means(a);
+  ASSERT_EQ(means.size(), 3u);
+  // A random policy scores about -1200 on Pendulum; 60k steps of PPO must have learnt something.
+  EXPECT_GT(means.back(), -900.0) << "eval curve: " << means[0] << ", " << means[1] << ", " << means[2];
+  EXPECT_GT(means.back(), means.front());
+
+  ASSERT_EQ(Trainer(quick(), b.string(), {"test"}).run(false, 30000), 0);
+  EXPECT_LT(eval_means(b).size(), 3u);
+  ASSERT_EQ(Trainer(quick(), b.string(), {"test"}).run(true), 0);
+  EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
+  EXPECT_EQ(read(a / "eval.csv"), read(b / "eval.csv"));
+  EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));
+
+  // A truncated checkpoint is refused with a message, and the run dir is left as it was.
+  const std::string ck = read(b / "checkpoint.bin");
+  std::ofstream(b / "checkpoint.bin", std::ios::binary) << ck.substr(0, ck.size() / 2);
+  try {
+    Trainer(quick(), b.string(), {"test"}).run(true);
+    FAIL() << "a truncated checkpoint was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.bin"), std::string::npos) << e.what();
+  }
+  // A changed config is detected and named.
+  PpoConfig other = quick();
+  other.lr = 5e-4;
+  std::ofstream(b / "checkpoint.bin", std::ios::binary) << ck;
+  try {
+    Trainer(other, b.string(), {"test"}).run(true);
+    FAIL() << "a checkpoint from another config was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("lr: 0.001"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
+}
