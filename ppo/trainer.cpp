@@ -389,28 +389,30 @@ struct Trainer::Impl {
     plot();
   }
 
-  void plot() {
-    Series ev{"eval (held-out tracks, deterministic)", {}, {}, {200, 60, 30}, 2, {}, {}};
-    std::ifstream f(dir + "/eval.csv");
+  // Numeric rows of one of the run's CSV files (header skipped).
+  static std::vector<std::vector<double>> read_rows(const std::string& path) {
+    std::vector<std::vector<double>> rows;
+    std::ifstream f(path);
     std::string line;
     std::getline(f, line);
     while (std::getline(f, line)) {
       std::stringstream ss(line);
-      std::string cell;
       std::vector<double> v;
-      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+      for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+      rows.push_back(std::move(v));
+    }
+    return rows;
+  }
+
+  void plot() {
+    Series ev{"eval (held-out tracks, deterministic)", {}, {}, {200, 60, 30}, 2, {}, {}};
+    for (const auto& v : read_rows(dir + "/eval.csv")) {
       if (v.size() < 4) continue;
       ev.x.push_back(v[1]), ev.y.push_back(v[2]), ev.y_lo.push_back(v[2] - v[3]), ev.y_hi.push_back(v[2] + v[3]);
     }
     Series tr{"training episodes (moving mean of 20)", {}, {}, {60, 160, 60}, 1, {}, {}};
-    std::ifstream g(dir + "/episodes.csv");
-    std::getline(g, line);
     std::deque<double> win;
-    while (std::getline(g, line)) {
-      std::stringstream ss(line);
-      std::string cell;
-      std::vector<double> v;
-      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    for (const auto& v : read_rows(dir + "/episodes.csv")) {
       if (v.size() < 4) continue;
       win.push_back(v[3]);
       if (win.size() > 20) win.pop_front();
