@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include "env/carracing_agent_env.h"
 #include "env/pendulum.h"
@@ -50,7 +51,10 @@ void to_env_action(const env::EnvSpec& spec, const float* a, float* out) {
 }
 
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
-                    const std::string& video) {
+                    const std::string& video, bool stochastic, std::uint64_t sample_seed) {
+  std::mt19937_64 rng(sample_seed);
+  std::normal_distribution<float> normal(0.f, 1.f);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
   auto e = make_env(cfg, true);
   const env::EnvSpec& spec = e->spec();
   std::vector<std::uint8_t> obs(spec.obs_bytes());
@@ -68,10 +72,23 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
       model.forward(false);
       const float* row = model.policy_out().row(0).data();
       if (spec.discrete()) {
-        env_act[0] = static_cast<float>(std::max_element(row, row + spec.num_actions) - row);
+        int k = static_cast<int>(std::max_element(row, row + spec.num_actions) - row);
+        if (stochastic) {
+          double x = uniform(rng), acc = 0, m = *std::max_element(row, row + spec.num_actions), z = 0;
+          for (int j = 0; j < spec.num_actions; ++j) z += std::exp(row[j] - m);
+          for (int j = 0; j < spec.num_actions; ++j)
+            if ((acc += std::exp(row[j] - m) / z) > x) {
+              k = j;
+              break;
+            }
+        }
+        env_act[0] = static_cast<float>(k);
       } else {
-        for (int j = 0; j < spec.action_dim; ++j)
-          act[j] = cfg.distribution == "tanh_gaussian" ? std::tanh(row[j]) : row[j];
+        const auto ls = model.log_std();
+        for (int j = 0; j < spec.action_dim; ++j) {
+          const float u = stochastic ? row[j] + std::exp(ls[j]) * normal(rng) : row[j];
+          act[j] = cfg.distribution == "tanh_gaussian" ? std::tanh(u) : u;
+        }
         to_env_action(spec, act.data(), env_act.data());
       }
       const env::EnvStep r = e->step(env_act.data(), obs.data());

@@ -1,6 +1,9 @@
 #pragma once
 // Evaluation on held-out tracks with the deterministic policy (the Gaussian's mean, clipped or
 // squashed; the categorical's argmax), on an env with no training aids: the env's true reward.
+// With `stochastic` the sampling policy is run instead (seeded by sample_seed): for a clipped
+// Gaussian the two differ, because clip(mean) is not what the noisy policy does on average (a
+// brake mean just above -1 brakes a little on every step, while the samples mostly brake 0).
 #include <string>
 #include <vector>
 
@@ -27,6 +30,6 @@ void to_env_action(const env::EnvSpec& spec, const float* a, float* out);
 
 // Episodes on seeds seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first episode.
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
-                    const std::string& video = "");
+                    const std::string& video = "", bool stochastic = false, std::uint64_t sample_seed = 0);
 
 }  // namespace kerb::ppo

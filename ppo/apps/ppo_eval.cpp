@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "first track seed");
   app.add_option("--video", video, "record the first episode (.mp4 or .gif)");
   app.add_option("--out", out, "also write the JSON here");
+  bool stochastic = false;
+  std::uint64_t sample_seed = 0;
+  app.add_flag("--stochastic", stochastic, "run the sampling policy instead of the deterministic one");
+  app.add_option("--sample-seed", sample_seed, "seed of the action noise with --stochastic");
   CLI11_PARSE(app, argc, argv);
   try {
     const PpoConfig cfg = load_run_config(dir);
@@ -32,13 +36,14 @@ int main(int argc, char** argv) {
     std::ifstream in(dir + "/model.bin", std::ios::binary);
     if (!in) throw std::runtime_error("no model.bin in '" + dir + "'");
     model.load(in);
-    const EvalResult r = evaluate(model, cfg, episodes, seed, video);
+    const EvalResult r = evaluate(model, cfg, episodes, seed, video, stochastic, sample_seed);
     nlohmann::ordered_json j;
     j["checkpoint"] = dir;
     j["env"] = cfg.env;
     j["continuous"] = cfg.continuous;
     j["episodes"] = r.returns.size();
     j["first_seed"] = seed;
+    j["policy"] = stochastic ? "stochastic" : "deterministic";
     j["mean"] = r.mean();
     j["std"] = r.std();
     j["lap_finished_rate"] = r.lap_rate();
