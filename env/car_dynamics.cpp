@@ -8,8 +8,6 @@ namespace {
 
 constexpr std::size_t kMaxParticles = 30;
 
-double np_sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
-
 std::vector<b2Vec2> scaled(std::initializer_list<std::pair<double, double>> pts) {
   std::vector<b2Vec2> out;
   for (auto [x, y] : pts) out.emplace_back(static_cast<float>(x * kSize), static_cast<float>(y * kSize));

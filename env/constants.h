@@ -33,6 +33,9 @@ inline constexpr double kFrictionLimit = 1000000 * kSize * kSize;
 inline constexpr double kWheelR = 27;
 inline constexpr double kWheelW = 14;
 
+// numpy's sign: 0 only at exactly 0 (EnvPool's port treats |x| <= 1e-8 as 0; Gymnasium does not).
+inline double np_sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+
 struct Rgb {
   double r = 0, g = 0, b = 0;
 };

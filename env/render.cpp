@@ -35,8 +35,6 @@ struct Camera {
   }
 };
 
-double np_sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
-
 // An axis-aligned rectangle given in 1000x800 surface coordinates after the flip (the HUD's frame).
 void hud_rect(Raster& r, double sx, double sy, double x0, double y0, double x1, double y1, Rgb8 c) {
   const Pt q[4] = {{x0 * sx, y0 * sy}, {x1 * sx, y0 * sy}, {x1 * sx, y1 * sy}, {x0 * sx, y1 * sy}};

@@ -1,8 +1,8 @@
 #pragma once
 // Draws a CarRacing frame the way Gymnasium's _render does — camera zoom over the first second,
 // rotation with the car, background, grass, road with stripes, kerbs, car, indicator bar and score —
-// but straight at the output size with area-coverage anti-aliasing (see raster.h). Knows nothing of
-// Box2D: the env hands it a Scene of plain numbers.
+// but straight at the output size with area-coverage anti-aliasing (see raster.h). It reads no Box2D
+// state: the env hands it a Scene of plain numbers (only the car's polygon table comes from car_dynamics.h).
 #include <array>
 #include <deque>
 #include <string>

@@ -15,8 +15,6 @@ struct Checkpoint {
   double alpha, x, y;
 };
 
-double np_sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
-
 // Python's negative indexing on a list of length n.
 std::size_t wrap(long i, std::size_t n) {
   const long m = static_cast<long>(n);

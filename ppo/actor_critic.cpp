@@ -62,7 +62,6 @@ ActorCritic::ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg)
   log_std_off_ = off;
   if (!discrete_)
     for (int j = 0; j < act_dim_; ++j) params_[off + j] = static_cast<float>(cfg.log_std_init);
-  if (discrete_) act_dim_ = spec.num_actions;
 }
 
 void ActorCritic::load_obs(const std::uint8_t* obs, int batch) {
