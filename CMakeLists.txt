@@ -21,6 +21,7 @@ include(cmake/KerbDependencies.cmake)
 add_subdirectory(env)
 add_subdirectory(optim)
 add_subdirectory(ppo)
+add_subdirectory(studies)
 
 if(KERB_BUILD_TESTS)
   enable_testing()

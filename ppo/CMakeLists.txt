@@ -7,7 +7,7 @@ add_executable(nn-bench nn/tools/nn_bench.cpp)
 target_link_libraries(nn-bench PRIVATE kerb_nn kerb_optim kerb_flags CLI11::CLI11 fmt::fmt)
 
 # kerb_ppo: the actor-critic, PPO's loss and GAE, the trainer and evaluation.
-add_library(kerb_ppo config.cpp actor_critic.cpp gae.cpp loss.cpp evaluate.cpp trainer.cpp plot.cpp)
+add_library(kerb_ppo config.cpp provenance.cpp csv_table.cpp actor_critic.cpp gae.cpp loss.cpp evaluate.cpp trainer.cpp plot.cpp)
 target_include_directories(kerb_ppo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env PRIVATE kerb_flags yaml-cpp fmt::fmt
   opencv_imgproc opencv_imgcodecs)

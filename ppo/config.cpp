@@ -127,6 +127,7 @@ const std::vector<Binding>& bindings() {
       KERB_I(eval_episodes, "episodes per evaluation (held-out tracks)"),
       KERB_I(eval_seed, "first held-out evaluation seed"),
       KERB_I(checkpoint_every, "checkpoint every N agent steps"),
+      KERB_S(fault, "deliberate breakage for the collapse tests: none | flip_advantage | no_truncation_bootstrap"),
   };
   return b;
 }
@@ -224,7 +225,7 @@ void validate(const PpoConfig& c) {
        "must be in [1, num_envs * rollout_steps]");
   need(c.gamma > 0 && c.gamma <= 1, "gamma", "must be in (0, 1]");
   need(c.gae_lambda >= 0 && c.gae_lambda <= 1, "gae_lambda", "must be in [0, 1]");
-  need(c.clip > 0 && c.clip < 1, "clip", "must be in (0, 1)");
+  need(c.clip > 0, "clip", "must be > 0 (values >= 1 in effect disable the ratio clip)");
   need(c.value_coef >= 0, "value_coef", "must be >= 0");
   need(c.entropy_coef >= 0, "entropy_coef", "must be >= 0");
   need(c.max_grad_norm >= 0, "max_grad_norm", "must be >= 0 (0 off)");
@@ -246,6 +247,8 @@ void validate(const PpoConfig& c) {
   need(c.eval_every >= 0, "eval_every", "must be >= 0");
   need(c.eval_episodes >= 1, "eval_episodes", "must be >= 1");
   need(c.checkpoint_every >= 0, "checkpoint_every", "must be >= 0");
+  need(c.fault == "none" || c.fault == "flip_advantage" || c.fault == "no_truncation_bootstrap", "fault",
+       "must be none, flip_advantage or no_truncation_bootstrap");
   need(c.env != "pendulum" || c.trunk == "mlp", "trunk", "must be mlp for pendulum (its observations are 3 numbers)");
   need(c.env != "carracing" || c.trunk == "nature", "trunk", "must be nature for carracing (pixels)");
 }

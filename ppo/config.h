@@ -59,6 +59,9 @@ struct PpoConfig {
   int eval_episodes = 10;
   std::uint64_t eval_seed = 1'000'000'000;  // held-out tracks: disjoint from training seeds
   long checkpoint_every = 100'000;
+  // deliberate breakage, for the collapse regression tests' proof that they can fail:
+  // none | flip_advantage | no_truncation_bootstrap
+  std::string fault = "none";
 };
 
 // One line per key: name, type and doc, in print order.

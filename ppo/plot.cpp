@@ -29,6 +29,12 @@ std::string tick_label(double v) {
   return b;
 }
 
+void save_png(const std::string& path, const cv::Mat& img) {
+  const std::string tmp = path + ".tmp.png";
+  if (!cv::imwrite(tmp, img) || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write plot '" + path + "'");
+}
+
 }  // namespace
 
 void write_line_plot(const std::string& path, const std::string& title, const std::string& xlabel,
@@ -71,6 +77,10 @@ void write_line_plot(const std::string& path, const std::string& title, const st
     }
     std::vector<cv::Point> pts;
     for (std::size_t i = 0; i < s.x.size(); ++i) pts.emplace_back(int(px(s.x[i])), int(py(s.y[i])));
+    if (s.points) {
+      for (const auto& p : pts) cv::circle(img, p, 3, s.color, -1, cv::LINE_AA);
+      continue;
+    }
     if (pts.size() == 1) cv::circle(img, pts[0], 3, s.color, -1, cv::LINE_AA);
     cv::polylines(img, pts, false, s.color, s.thickness, cv::LINE_AA);
   }
@@ -84,9 +94,35 @@ void write_line_plot(const std::string& path, const std::string& title, const st
   cv::putText(img, title, {l, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(img, xlabel, {W / 2 - 40, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(img, ylabel, {8, t - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  const std::string tmp = path + ".tmp.png";
-  if (!cv::imwrite(tmp, img) || std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot write plot '" + path + "'");
+  save_png(path, img);
+}
+
+void write_bar_plot(const std::string& path, const std::string& title, const std::string& ylabel,
+                    const std::vector<Bar>& bars, double y0, double y1, int W, int H) {
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int l = 80, r = 20, t = 40, b = 90;
+  if (!(y1 > y0)) y1 = y0 + 1;
+  auto py = [&](double y) { return int(H - b - (std::clamp(y, y0, y1) - y0) / (y1 - y0) * (H - t - b)); };
+  const double ys = nice_step(y1 - y0);
+  for (double y = std::ceil(y0 / ys) * ys; y <= y1 + 1e-12; y += ys) {
+    cv::line(img, {l, py(y)}, {W - r, py(y)}, {230, 230, 230}, 1);
+    cv::putText(img, tick_label(y), {8, py(y) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {60, 60, 60}, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, {l, t}, {W - r, H - b}, {0, 0, 0}, 1);
+  const double slot = double(W - l - r) / std::max<std::size_t>(1, bars.size());
+  for (std::size_t i = 0; i < bars.size(); ++i) {
+    const auto& bar = bars[i];
+    const int cx = int(l + slot * (i + 0.5)), half = int(slot * 0.3);
+    cv::rectangle(img, {cx - half, py(bar.value)}, {cx + half, py(y0)}, bar.color, -1);
+    cv::line(img, {cx, py(bar.lo)}, {cx, py(bar.hi)}, {0, 0, 0}, 2);
+    cv::line(img, {cx - 6, py(bar.lo)}, {cx + 6, py(bar.lo)}, {0, 0, 0}, 2);
+    cv::line(img, {cx - 6, py(bar.hi)}, {cx + 6, py(bar.hi)}, {0, 0, 0}, 2);
+    cv::putText(img, bar.label, {cx - half, H - b + 18 + 16 * int(i % 2)}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {30, 30, 30},
+                1, cv::LINE_AA);
+  }
+  cv::putText(img, title, {l, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, ylabel, {8, t - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  save_png(path, img);
 }
 
 }  // namespace kerb::ppo

@@ -17,9 +17,7 @@
 
 #include <Eigen/Core>
 #include <omp.h>
-#include <box2d/b2_common.h>
 #include <fmt/format.h>
-#include <opencv2/core/version.hpp>
 
 #include "env/file_io.h"
 #include "env/vector_env.h"
@@ -31,7 +29,9 @@
 #include "ppo/evaluate.h"
 #include "ppo/gae.h"
 #include "ppo/loss.h"
+#include "ppo/csv_table.h"
 #include "ppo/plot.h"
+#include "ppo/provenance.h"
 
 namespace kerb::ppo {
 namespace fs = std::filesystem;
@@ -40,17 +40,6 @@ using clock_type = std::chrono::steady_clock;
 namespace {
 
 constexpr char kCkptMagic[8] = {'K', 'E', 'R', 'B', 'C', 'K', 'P', '1'};
-
-std::string shell(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r")) {
-    char buf[256];
-    while (fgets(buf, sizeof buf, p)) out += buf;
-    pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
-}
 
 optim::AdamConfig adam_config(const PpoConfig& c) {
   optim::AdamConfig a = optim::adam_preset(c.optimizer);
@@ -158,16 +147,11 @@ struct Trainer::Impl {
   void write_metadata() {
     fs::create_directories(dir);
     env::write_file_atomic(dir + "/config.yaml", to_yaml(cfg));
-    const std::string commit = shell("git -C " + std::string(KERB_SOURCE_DIR) + " rev-parse HEAD");
-    const std::string dirty = shell("git -C " + std::string(KERB_SOURCE_DIR) + " status --porcelain --untracked-files=no");
     std::string json = "{\n";
     json += "  \"command\": \"" + info.command + "\",\n";
-    json += "  \"commit\": \"" + (commit.empty() ? std::string("unknown") : commit) + "\",\n";
-    json += std::string("  \"dirty\": ") + (dirty.empty() ? "false" : "true") + ",\n";
-    json += fmt::format("  \"versions\": {{\"eigen\": \"{}.{}.{}\", \"opencv\": \"{}\", \"box2d\": \"{}.{}.{}\", "
-                        "\"compiler\": \"{}\"}},\n",
-                        EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, CV_VERSION, b2_version.major,
-                        b2_version.minor, b2_version.revision, __VERSION__);
+    json += "  \"commit\": \"" + source_commit() + "\",\n";
+    json += std::string("  \"dirty\": ") + (source_dirty() ? "true" : "false") + ",\n";
+    json += "  \"versions\": " + versions_json() + ",\n";
     json += fmt::format("  \"model\": \"{}\",\n", model->describe());
     json += fmt::format("  \"hardware_threads\": {}\n}}\n", std::thread::hardware_concurrency());
     env::write_file_atomic(dir + "/run.json", json);
@@ -284,9 +268,14 @@ struct Trainer::Impl {
     model->load_obs(envs->obs(), N);
     model->forward(false);
     for (int i = 0; i < N; ++i) last_v[i] = model->values()(i, 0);
+    if (cfg.fault == "no_truncation_bootstrap")  // breakage: a time limit treated as a terminal state
+      for (std::size_t k = 0; k < trunc.size(); ++k)
+        if (trunc[k]) term[k] = 1, trunc[k] = 0;
     GaeInput g{T, N, rewards.data(), values.data(), term.data(), trunc.data(), final_values.data(), last_v.data(),
                cfg.gamma, cfg.gae_lambda};
     compute_gae(g, adv.data(), ret.data());
+    if (cfg.fault == "flip_advantage")  // breakage: the policy climbs away from good actions
+      for (auto& a : adv) a = -a;
 
     UpdateStats st;
     const int B = N * T, mb = B / cfg.minibatches;
@@ -389,20 +378,7 @@ struct Trainer::Impl {
     plot();
   }
 
-  // Numeric rows of one of the run's CSV files (header skipped).
-  static std::vector<std::vector<double>> read_rows(const std::string& path) {
-    std::vector<std::vector<double>> rows;
-    std::ifstream f(path);
-    std::string line;
-    std::getline(f, line);
-    while (std::getline(f, line)) {
-      std::stringstream ss(line);
-      std::vector<double> v;
-      for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
-      rows.push_back(std::move(v));
-    }
-    return rows;
-  }
+  static std::vector<std::vector<double>> read_rows(const std::string& path) { return read_csv_table(path).rows; }
 
   void plot() {
     Series ev{"eval (held-out tracks, deterministic)", {}, {}, {200, 60, 30}, 2, {}, {}};

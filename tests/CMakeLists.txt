@@ -40,3 +40,14 @@ add_executable(kerb_ppo_tests
 )
 target_link_libraries(kerb_ppo_tests PRIVATE kerb_ppo kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_ppo_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(kerb_studies_tests
+  unit/studies/test_metrics_stats.cpp
+  unit/studies/test_spec.cpp
+  unit/studies/test_runner.cpp
+)
+target_link_libraries(kerb_studies_tests PRIVATE kerb_studies kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(kerb_studies_tests PRIVATE KERB_PPO_TRAIN_BIN="$<TARGET_FILE:ppo-train>"
+  KERB_STUDY_BIN="$<TARGET_FILE:study>")
+add_dependencies(kerb_studies_tests ppo-train study)
+gtest_discover_tests(kerb_studies_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

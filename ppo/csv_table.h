@@ -1,0 +1,19 @@
+#pragma once
+// The numeric CSV files of a run directory (updates.csv, eval.csv, episodes.csv), read by column
+// name. A last row cut short by a kill mid-append is dropped; any other bad cell is an error
+// naming the file and line.
+#include <string>
+#include <vector>
+
+namespace kerb::ppo {
+
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const;  // -1 when absent
+  std::vector<double> col(const std::string& name) const;  // throws naming the column
+};
+
+CsvTable read_csv_table(const std::string& path);  // a missing file is an error naming it
+
+}  // namespace kerb::ppo

@@ -1,0 +1,13 @@
+#pragma once
+// Where a result came from: the source commit, whether the tree had uncommitted changes, and the
+// versions of the libraries and compiler that built it. Written beside every run and study.
+#include <string>
+
+namespace kerb::ppo {
+
+std::string source_commit();  // "unknown" outside a git checkout
+bool source_dirty();          // tracked files differ from the commit
+// {"eigen": "3.4.0", "opencv": "4.6.0", "box2d": "2.4.1", "compiler": "..."} as a JSON object.
+std::string versions_json();
+
+}  // namespace kerb::ppo

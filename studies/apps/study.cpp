@@ -1,0 +1,69 @@
+// study: sweeps of ppo-train runs, with collapse metrics and seed statistics.
+//   study run FILE [--dry-run] [--restart-changed]   run (or continue) every (config, seed)
+//   study status FILE                                runs done/running/failed per config, ETA
+//   study report FILE                                rebuild summary.md, CSVs and plots from disk
+// FILE is a path, or a bare name looked up in studies/ (study run adam_betas).
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "ppo/config.h"
+#include "studies/report.h"
+#include "studies/runner.h"
+#include "studies/spec.h"
+
+using namespace kerb::studies;
+
+int main(int argc, char** argv) {
+  CLI::App app{"study: PPO sweeps with collapse metrics and honest seed statistics"};
+  app.require_subcommand(1);
+  std::string file, ppo_train;
+  bool dry_run = false, restart_changed = false, no_report = false;
+  double progress_every = 30;
+  auto* run = app.add_subcommand("run", "run or continue every (config, seed) of a study");
+  run->add_option("file", file, "study YAML (a path, or a name in studies/)")->required();
+  run->add_flag("--dry-run", dry_run, "validate and list the runs, train nothing");
+  run->add_flag("--restart-changed", restart_changed, "discard and redo runs whose config the study file changed");
+  run->add_option("--ppo-train", ppo_train, "the ppo-train binary (default: the one built beside study)");
+  run->add_option("--progress-every", progress_every, "seconds between progress lines")->check(CLI::PositiveNumber);
+  run->add_flag("--no-report", no_report, "do not rebuild the report at the end");
+  auto* status = app.add_subcommand("status", "show a study's progress");
+  status->add_option("file", file, "study YAML")->required();
+  auto* report = app.add_subcommand("report", "rebuild a study's report from its run directories");
+  report->add_option("file", file, "study YAML")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  std::cout.setf(std::ios::unitbuf);  // progress reaches a log file as it happens
+  try {
+    const StudySpec spec = load_study(file);
+    if (run->parsed()) {
+      if (dry_run) {
+        std::cout << fmt::format("study {} ({}): {} configs x {} seeds = {} runs of {} agent steps -> {}\n", spec.name,
+                                 spec.path, spec.configs.size(), spec.seeds.size(), spec.runs.size(), spec.budget,
+                                 spec.out);
+        for (const auto& c : spec.configs) {
+          std::cout << "  " << c.name << ":";
+          for (const auto& [k, v] : c.overrides) std::cout << " " << k << "=" << v;
+          std::cout << "\n";
+        }
+        return 0;
+      }
+      RunOptions opt;
+      opt.ppo_train = ppo_train.empty() ? default_ppo_train(argv[0]) : ppo_train;
+      opt.restart_changed = restart_changed;
+      opt.progress_every_s = progress_every;
+      opt.report = !no_report;
+      return run_study(spec, opt, std::cout);
+    }
+    if (status->parsed()) {
+      print_status(spec, std::cout);
+      return 0;
+    }
+    write_report(spec, std::cout);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "study: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,53 @@
+#pragma once
+// `study report`: everything a study's finished runs say, rebuilt from the files on disk.
+//   summary.md   per-config table (IQM and mean of final and peak with stratified-bootstrap CIs,
+//                AUC, drop from peak, drawdowns, collapse rate with a Wilson CI, probability of
+//                improvement over the baseline, update-size diagnostics) and a per-run table
+//   summary.csv  the per-config table;  runs.csv  one row per run with its metrics and verdict
+//   runs/<id>.csv  each run's evaluation curve with its smoothed value and drawdown
+//   curves.png   per config IQM across seeds with its CI band, each seed faint
+//   collapse_rate.png, update_max_step.png, update_frac_exceeds.png
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "studies/manifest.h"
+#include "studies/metrics.h"
+#include "studies/spec.h"
+#include "studies/stats.h"
+
+namespace kerb::studies {
+
+struct RunCurve {
+  std::string id, config;
+  std::uint64_t seed = 0;
+  RunStatus status = RunStatus::kDone;
+  std::vector<double> steps, values;  // eval.csv: agent step, mean return on the held-out tracks
+  CurveMetrics metrics;
+  // updates.csv diagnostics (means over updates; traces per update)
+  double mean_max_step_over_lr = 0, max_max_step_over_lr = 0, mean_frac_exceeds = 0;
+  std::vector<double> update_steps, max_step_over_lr, frac_exceeds;
+};
+
+// A ppo-train run directory's curve and metrics. Throws naming the file when it has no evaluations.
+RunCurve load_run_curve(const std::string& dir, const CollapseRule& rule);
+
+struct ConfigSummary {
+  std::string name;
+  int runs = 0, collapsed = 0, not_learning = 0, diverged = 0;
+  Interval final_iqm, final_mean, peak_iqm, peak_mean, auc_iqm, drop_iqm, collapse_rate, p_improve;
+  double max_drawdown_mean = 0, cvar_drawdown_mean = 0, max_step_over_lr = 0, frac_exceeds = 0;
+};
+
+struct StudyReport {
+  std::vector<RunCurve> runs;            // finished runs only
+  std::vector<ConfigSummary> configs;    // in the study's order; configs with no finished run are left out
+  int unfinished = 0;
+};
+
+StudyReport build_report(const StudySpec& spec);
+ConfigSummary summarise(const std::string& name, const std::vector<const RunCurve*>& runs,
+                        const std::vector<const RunCurve*>& baseline, const BootstrapOptions& boot);
+void write_report(const StudySpec& spec, std::ostream& log);
+
+}  // namespace kerb::studies

@@ -1,0 +1,412 @@
+#include "studies/runner.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "env/file_io.h"
+#include "ppo/provenance.h"
+#include "studies/report.h"
+
+namespace fs = std::filesystem;
+
+namespace kerb::studies {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+using Clock = std::chrono::steady_clock;
+
+std::string manifest_path(const StudySpec& s) { return s.out + "/manifest.json"; }
+
+// The last data row of a run's updates.csv: (step, time_s), or zeros.
+std::pair<long, double> last_update(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir + "/updates.csv", ec)) return {0, 0};
+  std::string text;
+  try {
+    text = env::read_file(dir + "/updates.csv");
+  } catch (const std::exception&) {
+    return {0, 0};
+  }
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  const auto nl = text.rfind('\n');
+  if (nl == std::string::npos) return {0, 0};
+  std::stringstream row(text.substr(nl + 1));
+  std::string update, step, time_s;
+  std::getline(row, update, ',');
+  std::getline(row, step, ',');
+  std::getline(row, time_s, ',');
+  try {
+    return {std::stol(step), std::stod(time_s)};
+  } catch (const std::exception&) {
+    return {0, 0};
+  }
+}
+
+// "key: value" lines of two resolved configs -> "key: a -> b; ...".
+std::string config_diff(const std::string& before, const std::string& after) {
+  auto parse = [](const std::string& text) {
+    std::map<std::string, std::string> kv;
+    std::stringstream ss(text);
+    std::string line;
+    while (std::getline(ss, line)) {
+      const auto c = line.find(": ");
+      if (c != std::string::npos) kv[line.substr(0, c)] = line.substr(c + 2);
+    }
+    return kv;
+  };
+  const auto a = parse(before), b = parse(after);
+  std::string out;
+  for (const auto& [k, v] : b) {
+    const auto it = a.find(k);
+    const std::string old = it == a.end() ? "(unset)" : it->second;
+    if (old != v) out += fmt::format("{}{}: {} -> {}", out.empty() ? "" : "; ", k, old, v);
+  }
+  return out.empty() ? "formatting only" : out;
+}
+
+std::string log_tail(const std::string& path, int lines) {
+  std::string text;
+  try {
+    text = env::read_file(path);
+  } catch (const std::exception&) {
+    return "(no log)";
+  }
+  // ppo-train's terminal bar uses \r; keep the last state of each line.
+  for (auto& c : text)
+    if (c == '\r') c = '\n';
+  std::vector<std::string> rows;
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line))
+    if (!line.empty()) rows.push_back(line);
+  std::string out;
+  for (std::size_t i = rows.size() > std::size_t(lines) ? rows.size() - lines : 0; i < rows.size(); ++i)
+    out += (out.empty() ? "" : " | ") + rows[i];
+  return out;
+}
+
+// An exclusive lock on OUT/.study.lock for the life of the process; false if another holds it.
+int try_lock(const std::string& out) {
+  fs::create_directories(out);
+  const int fd = ::open((out + "/.study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open lock file in '" + out + "': " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& log_path, bool passive_omp) {
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid > 0) return pid;
+  // Child: die with the harness; write into the run's log.
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::_exit(126);
+  const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd >= 0) {
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::close(fd);
+  }
+  // Busy-waiting OpenMP threads of one worker steal the cores of the others.
+  if (passive_omp) ::setenv("OMP_WAIT_POLICY", "passive", 1);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  const std::string msg = "study: cannot run " + args[0] + ": " + std::strerror(errno) + "\n";
+  (void)!::write(2, msg.data(), msg.size());
+  ::_exit(127);
+}
+
+std::string fmt_duration(double s) {
+  if (!(s >= 0) || s > 1e8) return "?";
+  const long t = long(s);
+  if (t >= 3600) return fmt::format("{}h{:02d}m", t / 3600, int(t % 3600 / 60));
+  if (t >= 60) return fmt::format("{}m{:02d}s", t / 60, int(t % 60));
+  return fmt::format("{}s", t);
+}
+
+}  // namespace
+
+std::string run_dir(const StudySpec& spec, const StudyRun& run) { return spec.out + "/runs/" + run.id; }
+
+std::vector<RunState> scan_runs(const StudySpec& spec) {
+  const Manifest m = load_manifest(manifest_path(spec));
+  std::vector<RunState> states;
+  for (const auto& run : spec.runs) {
+    RunState st;
+    st.run = &run;
+    const std::string dir = run_dir(spec, run);
+    const std::string want = ppo::to_yaml(run.cfg);
+    if (fs::exists(dir + "/study.yaml")) {
+      const std::string had = env::read_file(dir + "/study.yaml");
+      if (had != want) st.changed = true, st.diff = config_diff(had, want);
+    }
+    if (fs::exists(dir + "/result.json")) {
+      try {
+        st.status = parse_run_status(nlohmann::json::parse(env::read_file(dir + "/result.json")).at("status"));
+      } catch (const std::exception&) {
+        st.status = RunStatus::kPending;  // a result we cannot read is redone
+      }
+    } else if (const auto it = m.runs.find(run.id); it != m.runs.end() && it->second.status == RunStatus::kFailed) {
+      st.status = RunStatus::kFailed;
+    } else if (const auto it2 = m.runs.find(run.id); it2 != m.runs.end() && it2->second.status == RunStatus::kRunning) {
+      st.status = RunStatus::kRunning;  // per the manifest; stale if no `study run` holds the lock
+    }
+    std::tie(st.step, st.elapsed_s) = last_update(dir);
+    states.push_back(st);
+  }
+  return states;
+}
+
+int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
+  if (!fs::exists(opt.ppo_train))
+    throw std::invalid_argument("ppo-train not found at '" + opt.ppo_train + "'; build it or pass --ppo-train PATH");
+  const int lock = try_lock(spec.out);
+  if (lock < 0)
+    throw std::runtime_error("another `study run` is working in '" + spec.out + "'; wait for it or stop it first");
+  fs::create_directories(spec.out + "/runs");
+
+  std::vector<RunState> states = scan_runs(spec);
+  // A study file edited so that a run's config changed: say so, and redo only when asked.
+  std::string changed;
+  for (const auto& st : states)
+    if (st.changed) changed += fmt::format("\n  {}: {}", st.run->id, st.diff);
+  if (!changed.empty()) {
+    if (!opt.restart_changed)
+      throw std::invalid_argument(fmt::format(
+          "{}: the study file now asks for different configs than these runs were made with:{}\nrestore the file, "
+          "or rerun with --restart-changed to discard and redo those runs",
+          spec.path, changed));
+    for (auto& st : states)
+      if (st.changed) {
+        log << fmt::format("study: {} changed ({}); discarding it\n", st.run->id, st.diff);
+        fs::remove_all(run_dir(spec, *st.run));
+        st = RunState{st.run, RunStatus::kPending, 0, 0, false, {}};
+      }
+  }
+
+  Manifest m = load_manifest(manifest_path(spec));
+  if (m.created.empty()) m.created = now_utc();
+  for (const auto& st : states)
+    if (st.changed) m.runs.erase(st.run->id);  // its attempts and times were of another config
+  if (changed.empty() && !m.study_hash.empty() && m.study_hash != hash_text(spec.text))
+    log << fmt::format("study: {} changed since the last run (hash {} -> {}); no run's config changed, so finished "
+                       "runs stand\n", spec.path, m.study_hash, hash_text(spec.text));
+  m.study = spec.name;
+  m.study_file = spec.path;
+  m.study_hash = hash_text(spec.text);
+  m.commit = ppo::source_commit();
+  m.dirty = ppo::source_dirty();
+  m.versions_json = ppo::versions_json();
+  for (const auto& st : states) {
+    auto& r = m.runs[st.run->id];
+    r.config = st.run->config;
+    r.seed = st.run->seed;
+    r.config_hash = hash_text(ppo::to_yaml(st.run->cfg));
+    if (st.status == RunStatus::kRunning) r.status = RunStatus::kPending;  // no one holds the lock: stale
+    else r.status = st.status;
+  }
+  auto save = [&] {
+    m.updated = now_utc();
+    save_manifest(manifest_path(spec), m);
+  };
+  save();
+
+  // Seed-major order: every config gets its first seed before any gets its second, so a study cut
+  // short still compares all configs.
+  std::vector<const StudyRun*> queue;
+  for (const auto seed : spec.seeds)
+    for (const auto& st : states)
+      if (st.run->seed == seed && !finished(st.status)) queue.push_back(st.run);
+  int done_before = 0;
+  for (const auto& st : states) done_before += finished(st.status);
+  log << fmt::format("study {}: {} configs x {} seeds = {} runs; {} finished, {} to run, {} at a time ({} threads "
+                     "each) -> {}\n",
+                     spec.name, spec.configs.size(), spec.seeds.size(), spec.runs.size(), done_before, queue.size(),
+                     spec.workers, spec.threads, spec.out);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  struct Child {
+    const StudyRun* run;
+    Clock::time_point start;
+    long start_step;
+  };
+  std::map<pid_t, Child> children;
+  std::size_t next = 0;
+  int failed = 0, finished_now = 0;
+  const auto t0 = Clock::now();
+  auto last_progress = t0;
+  long steps_at_start = 0, total_steps = long(spec.runs.size()) * spec.budget;
+  for (const auto& st : states) steps_at_start += finished(st.status) ? spec.budget : st.step;
+
+  auto start = [&](const StudyRun* run) {
+    const std::string dir = run_dir(spec, *run);
+    fs::create_directories(dir);
+    const std::string yaml = ppo::to_yaml(run->cfg);
+    env::write_file_atomic(dir + "/study.yaml", yaml);
+    std::vector<std::string> args{opt.ppo_train};
+    const bool resume = fs::exists(dir + "/checkpoint.bin");
+    if (resume) args.insert(args.end(), {"--resume", dir});
+    else args.insert(args.end(), {"--config", dir + "/study.yaml", "--out", dir});
+    auto& r = m.runs[run->id];
+    r.status = RunStatus::kRunning;
+    r.attempts += 1;
+    r.started = now_utc();
+    r.message.clear();
+    const pid_t pid = spawn(args, dir + "/log.txt", spec.workers > 1);
+    children[pid] = {run, Clock::now(), last_update(dir).first};
+    save();
+    log << fmt::format("study: start {} ({}) [pid {}]\n", run->id, resume ? "resume" : "fresh", pid);
+  };
+
+  auto finish = [&](pid_t pid, int wstatus) {
+    const Child c = children.at(pid);
+    children.erase(pid);
+    const std::string dir = run_dir(spec, *c.run);
+    auto& r = m.runs[c.run->id];
+    const double wall = std::chrono::duration<double>(Clock::now() - c.start).count();
+    r.wall_s += wall;
+    r.ended = now_utc();
+    r.exit_code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
+    const bool ok = WIFEXITED(wstatus) && (WEXITSTATUS(wstatus) == 0 || WEXITSTATUS(wstatus) == 3);
+    if (ok && fs::exists(dir + "/eval.csv")) {
+      r.status = WEXITSTATUS(wstatus) == 0 ? RunStatus::kDone : RunStatus::kDiverged;
+      nlohmann::ordered_json res{{"run", c.run->id},         {"config", c.run->config},
+                                 {"seed", c.run->seed},      {"status", to_string(r.status)},
+                                 {"exit_code", r.exit_code}, {"wall_s", r.wall_s},
+                                 {"attempts", r.attempts},   {"ended", r.ended}};
+      env::write_file_atomic(dir + "/result.json", res.dump(2) + "\n");
+      // The checkpoint only serves a resume; a finished run keeps model.bin and its curves.
+      std::error_code ec;
+      fs::remove(dir + "/checkpoint.bin", ec);
+      ++finished_now;
+      log << fmt::format("study: {} {} in {} ({}/{} finished)\n", to_string(r.status), c.run->id, fmt_duration(wall),
+                         done_before + finished_now, spec.runs.size());
+    } else if (g_stop) {
+      r.status = RunStatus::kPending;
+      r.message = "interrupted";
+    } else {
+      r.status = RunStatus::kFailed;
+      r.message = (WIFEXITED(wstatus) ? fmt::format("exit code {}", WEXITSTATUS(wstatus))
+                                      : fmt::format("killed by signal {}", WTERMSIG(wstatus))) +
+                  ": " + log_tail(dir + "/log.txt", 3);
+      ++failed;
+      log << fmt::format("study: FAILED {}: {} (log: {}/log.txt)\n", c.run->id, r.message, dir);
+    }
+    save();
+  };
+
+  while (next < queue.size() || !children.empty()) {
+    while (!g_stop && next < queue.size() && int(children.size()) < spec.workers) start(queue[next++]);
+    int wstatus = 0;
+    const pid_t pid = ::waitpid(-1, &wstatus, WNOHANG);
+    if (pid > 0 && children.count(pid)) {
+      finish(pid, wstatus);
+      continue;
+    }
+    if (g_stop) {
+      for (const auto& [p, c] : children) ::kill(p, SIGTERM);
+      while (!children.empty()) {
+        const pid_t p = ::waitpid(-1, &wstatus, 0);
+        if (p > 0 && children.count(p)) finish(p, wstatus);
+        else if (p < 0) break;
+      }
+      log << "study: interrupted; rerun the same command to continue from the checkpoints\n";
+      ::close(lock);
+      return 130;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_progress).count() >= opt.progress_every_s) {
+      last_progress = now;
+      long steps = 0;
+      for (const auto& st : scan_runs(spec)) steps += finished(st.status) ? spec.budget : st.step;
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double rate = (steps - steps_at_start) / std::max(1e-9, el);
+      log << fmt::format("study: {}/{} runs finished, {} running, {} failed; {:.0f} agent steps/s; {:.1f}% of steps; "
+                         "ETA {}\n",
+                         done_before + finished_now, spec.runs.size(), children.size(), failed, rate,
+                         100.0 * steps / double(total_steps), fmt_duration((total_steps - steps) / rate));
+    }
+  }
+  log << fmt::format("study {}: {}/{} runs finished, {} failed\n", spec.name, done_before + finished_now,
+                     spec.runs.size(), failed);
+  if (opt.report) write_report(spec, log);
+  ::close(lock);
+  return failed ? 2 : 0;
+}
+
+void print_status(const StudySpec& spec, std::ostream& out) {
+  const auto states = scan_runs(spec);
+  const int lock = try_lock(spec.out);
+  const bool active = lock < 0;
+  if (lock >= 0) ::close(lock);
+  std::map<std::string, std::map<RunStatus, int>> counts;
+  double done_wall = 0, remaining = 0;
+  int done = 0;
+  for (const auto& st : states) {
+    RunStatus s = st.status;
+    if (s == RunStatus::kRunning && !active) s = RunStatus::kPending;
+    counts[st.run->config][s] += 1;
+    if (finished(s) && st.step > 0) done_wall += st.elapsed_s * double(spec.budget) / double(st.step), ++done;
+  }
+  const double per_run = done ? done_wall / done : 0;
+  for (const auto& st : states) {
+    if (finished(st.status)) continue;
+    const double rate = st.step > 0 && st.elapsed_s > 0 ? st.step / st.elapsed_s : (per_run > 0 ? spec.budget / per_run : 0);
+    remaining += rate > 0 ? double(spec.budget - st.step) / rate : 0;
+  }
+  out << fmt::format("study {} ({}), {} runs, {}\n", spec.name, spec.out, spec.runs.size(),
+                     active ? "a `study run` is working on it" : "no `study run` active");
+  out << fmt::format("{:<40} {:>5} {:>8} {:>8} {:>7} {:>8}\n", "config", "done", "diverged", "running", "failed",
+                     "pending");
+  for (const auto& c : spec.configs) {
+    auto& k = counts[c.name];
+    out << fmt::format("{:<40} {:>5} {:>8} {:>8} {:>7} {:>8}\n", c.name, k[RunStatus::kDone], k[RunStatus::kDiverged],
+                       k[RunStatus::kRunning], k[RunStatus::kFailed], k[RunStatus::kPending]);
+  }
+  for (const auto& st : states)
+    if (!finished(st.status) && st.step > 0)
+      out << fmt::format("  {}: {}/{} steps ({:.0f}%)\n", st.run->id, st.step, spec.budget, 100.0 * st.step / spec.budget);
+  for (const auto& st : states)
+    if (st.changed) out << fmt::format("  {}: the study file changed its config ({})\n", st.run->id, st.diff);
+  out << fmt::format("ETA {} of training at {} worker(s) (from the runs' own steps/s)\n",
+                     remaining > 0 ? fmt_duration(remaining / spec.workers) : std::string("0s"), spec.workers);
+}
+
+std::string default_ppo_train(const char* argv0) {
+  if (const char* e = std::getenv("KERB_PPO_TRAIN")) return e;
+  std::error_code ec;
+  const fs::path self = fs::canonical("/proc/self/exe", ec);
+  const fs::path base = ec ? fs::path(argv0).parent_path() : self.parent_path();
+  for (const fs::path& p : {base / "../ppo/ppo-train", base / "ppo-train"})
+    if (fs::exists(p)) return fs::weakly_canonical(p).string();
+  return (base / "../ppo/ppo-train").string();
+}
+
+}  // namespace kerb::studies

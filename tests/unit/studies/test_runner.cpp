@@ -1,0 +1,136 @@
+// The harness end to end with real ppo-train processes on tiny Pendulum runs: a failing run is
+// recorded and the study goes on; a study killed with SIGKILL resumes without redoing finished
+// runs and without corrupt files; a changed config is detected.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "env/file_io.h"
+#include "studies/report.h"
+#include "studies/runner.h"
+
+namespace fs = std::filesystem;
+using namespace kerb::studies;
+
+namespace {
+
+std::string tiny_study(const std::string& out, long budget, int seeds, const std::string& extra_config = "") {
+  return "name: tiny\nbase: {env: pendulum, lr_schedule: constant, num_envs: 4, rollout_steps: 256, epochs: 2, "
+         "minibatches: 4, checkpoint_every: 4096}\nconfigs:\n  - {name: adam, beta1: 0.9, beta2: 0.999}\n" +
+         extra_config + "seeds: " + std::to_string(seeds) + "\nbudget: " + std::to_string(budget) +
+         "\neval: {every: 4096, episodes: 2}\nworkers: 1\nthreads: 1\nout: " + out +
+         "\ncollapse: {threshold: -1300, floor: -1500}\nbootstrap: {reps: 200}\n";
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("kerb_study_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+StudySpec write_and_load(const fs::path& dir, const std::string& text) {
+  kerb::env::write_file_atomic((dir / "tiny.yaml").string(), text);
+  return load_study((dir / "tiny.yaml").string());
+}
+
+nlohmann::json manifest(const StudySpec& s) { return nlohmann::json::parse(kerb::env::read_file(s.out + "/manifest.json")); }
+
+}  // namespace
+
+TEST(StudyRunner, FailedRunIsRecordedAndTheStudyGoesOn) {
+  const fs::path dir = fresh_dir("fail");
+  // A wrapper that breaks the runs of config "bad" and passes the rest to the real ppo-train.
+  const std::string wrapper = (dir / "ppo-train-wrapper").string();
+  kerb::env::write_file_atomic(wrapper, std::string("#!/bin/sh\ncase \"$*\" in *runs/bad-*) echo 'deliberate failure' "
+                                                    ">&2; exit 9;; esac\nexec ") +
+                                            KERB_PPO_TRAIN_BIN + " \"$@\"\n");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const StudySpec s = write_and_load(dir, tiny_study((dir / "out").string(), 8192, 1, "  - {name: bad, clip: 0.3}\n"));
+  std::ostringstream log;
+  RunOptions opt;
+  opt.ppo_train = wrapper;
+  EXPECT_EQ(run_study(s, opt, log), 2) << log.str();
+  const auto m = manifest(s);
+  EXPECT_EQ(m["runs"]["adam-s1"]["status"], "done");
+  EXPECT_EQ(m["runs"]["bad-s1"]["status"], "failed");
+  EXPECT_EQ(m["runs"]["bad-s1"]["exit_code"], 9);
+  EXPECT_NE(m["runs"]["bad-s1"]["message"].get<std::string>().find("deliberate failure"), std::string::npos);
+  EXPECT_NE(log.str().find("FAILED bad-s1"), std::string::npos);
+  EXPECT_TRUE(fs::exists(s.out + "/summary.md"));  // the report covers the run that finished
+  fs::remove_all(dir);
+}
+
+TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
+  const fs::path dir = fresh_dir("kill");
+  const StudySpec s = write_and_load(dir, tiny_study((dir / "out").string(), 40960, 3));
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open((dir / "first.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execl(KERB_STUDY_BIN, KERB_STUDY_BIN, "run", (dir / "tiny.yaml").c_str(), "--ppo-train", KERB_PPO_TRAIN_BIN,
+            "--no-report", nullptr);
+    ::_exit(127);
+  }
+  // Kill it once the first run has finished and the second has a checkpoint.
+  const std::string first = s.out + "/runs/adam-s1/result.json", second = s.out + "/runs/adam-s2/checkpoint.bin";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
+  while (!(fs::exists(first) && fs::exists(second)) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(first) && fs::exists(second)) << "the study never got that far";
+  ::kill(pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFSIGNALED(st));
+  const std::string result_before = kerb::env::read_file(first);
+  const auto mtime_before = fs::last_write_time(first);
+  ASSERT_NO_THROW(manifest(s));  // written atomically: never half a file
+
+  std::ostringstream log;
+  RunOptions opt;
+  opt.ppo_train = KERB_PPO_TRAIN_BIN;
+  // The orphaned ppo-train got SIGTERM from the kernel; give it a moment to go.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(run_study(s, opt, log), 0) << log.str();
+  EXPECT_EQ(kerb::env::read_file(first), result_before);
+  EXPECT_EQ(fs::last_write_time(first), mtime_before);
+  EXPECT_EQ(log.str().find("start adam-s1"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("start adam-s2 (resume)"), std::string::npos) << log.str();
+  const auto m = manifest(s);
+  EXPECT_EQ(m["runs"]["adam-s1"]["attempts"], 1);
+  EXPECT_EQ(m["runs"]["adam-s2"]["attempts"], 2);
+  for (const char* id : {"adam-s1", "adam-s2", "adam-s3"}) {
+    EXPECT_EQ(m["runs"][id]["status"], "done") << id;
+    const auto curve = load_run_curve(s.out + "/runs/" + id, s.collapse);
+    EXPECT_EQ(curve.values.size(), 10u) << id;  // one evaluation per 4096 steps, none lost or doubled
+  }
+  const StudyReport rep = build_report(s);
+  EXPECT_EQ(rep.runs.size(), 3u);
+  EXPECT_EQ(rep.unfinished, 0);
+
+  // Editing the study so that the runs' config changes is detected, not silently mixed.
+  std::string text = tiny_study((dir / "out").string(), 40960, 3);
+  text.replace(text.find("beta2: 0.999"), 12, "beta2: 0.99");
+  const StudySpec edited = write_and_load(dir, text);
+  try {
+    run_study(edited, opt, log);
+    FAIL() << "a changed config was not detected";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("adam-s1: beta2: 0.999 -> 0.99"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--restart-changed"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}

@@ -1,0 +1,126 @@
+// Study files: parsing, sweep expansion, resolved run configs, and errors that name the line.
+#include <gtest/gtest.h>
+
+#include "studies/spec.h"
+
+using namespace kerb::studies;
+
+namespace {
+
+const char* kGood = R"(name: demo
+description: a test study
+base: {env: pendulum, lr_schedule: constant}
+configs:
+  - {name: adam, beta1: 0.9, beta2: 0.999}
+  - {name: ns, optimizer: nonstationary_adam}
+grid: {lr: [0.001, 0.0003]}
+seeds: [3, 7]
+budget: 40000
+eval: {every: 10000, episodes: 4}
+workers: 2
+threads: 1
+collapse: {threshold: -400, floor: -1400, delta: 0.25}
+bootstrap: {reps: 500}
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_study(text, "t.yaml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kGood;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST(StudySpec, ExpandsConfigsTimesGridTimesSeeds) {
+  const StudySpec s = parse_study(kGood, "t.yaml");
+  EXPECT_EQ(s.name, "demo");
+  ASSERT_EQ(s.configs.size(), 4u);
+  EXPECT_EQ(s.configs[0].name, "adam,lr=0.001");
+  EXPECT_EQ(s.configs[3].name, "ns,lr=0.0003");
+  ASSERT_EQ(s.runs.size(), 8u);
+  EXPECT_EQ(s.runs[0].id, "adam,lr=0.001-s3");
+  EXPECT_EQ(s.out, "results/demo");
+  EXPECT_EQ(s.baseline, "adam,lr=0.001");
+  const auto& c = s.runs[1].cfg;  // adam, lr 1e-3, seed 7
+  EXPECT_EQ(c.env, "pendulum");
+  EXPECT_EQ(c.trunk, "mlp");  // the task's defaults came first
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(c.total_steps, 40000);
+  EXPECT_EQ(c.eval_every, 10000);
+  EXPECT_EQ(c.eval_episodes, 4);
+  EXPECT_EQ(c.threads, 1);
+  EXPECT_DOUBLE_EQ(c.lr, 0.001);
+  EXPECT_DOUBLE_EQ(c.beta2, 0.999);
+  EXPECT_EQ(c.lr_schedule, "constant");
+  EXPECT_EQ(s.runs[6].cfg.optimizer, "nonstationary_adam");
+  EXPECT_DOUBLE_EQ(s.collapse.delta, 0.25);
+  EXPECT_EQ(s.bootstrap.reps, 500);
+}
+
+TEST(StudySpec, ZipPairsAxesAndSeedCountsFromOne) {
+  const StudySpec s = parse_study(R"(base: {env: pendulum}
+zip: {beta1: [0.9, 0.99], beta2: [0.999, 0.99]}
+seeds: 3
+budget: 1000
+collapse: {threshold: -400, floor: -1400}
+)",
+                                  "dir/zipped.yaml");
+  EXPECT_EQ(s.name, "zipped");
+  ASSERT_EQ(s.configs.size(), 2u);
+  EXPECT_EQ(s.configs[1].name, "beta1=0.99,beta2=0.99");
+  ASSERT_EQ(s.seeds, (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_DOUBLE_EQ(s.runs[3].cfg.beta1, 0.99);
+}
+
+TEST(StudySpec, ErrorsNameTheLineAndTheFix) {
+  EXPECT_NE(error_of(with("workers: 2", "wrokers: 2")).find("t.yaml:11: unknown key 'wrokers'"), std::string::npos);
+  EXPECT_NE(error_of(with("beta1: 0.9,", "beta_1: 0.9,")).find("did you mean 'beta1'"), std::string::npos);
+  EXPECT_NE(error_of(with("budget: 40000", "budget: lots")).find("t.yaml:9: 'budget' needs a whole number"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("lr_schedule: constant", "seed: 4")).find("'seed' is set by the study; use 'seeds'"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("grid: {lr: [0.001, 0.0003]}", "grid: {lr: []}")).find("non-empty list"), std::string::npos);
+  EXPECT_NE(error_of(with("grid: {lr: [0.001, 0.0003]}", "zip: {lr: [0.001, 0.0003], clip: [0.2]}"))
+                .find("zipped lists pair up"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("name: ns,", "name: adam,")).find("both named 'adam,lr=0.001'"), std::string::npos);
+  EXPECT_NE(error_of(with("configs:\n  - {name: adam, beta1: 0.9, beta2: 0.999}\n  - {name: ns, optimizer: "
+                          "nonstationary_adam}\n",
+                          "configs: []\n"))
+                .find("non-empty list"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("collapse: {threshold: -400, floor: -1400, delta: 0.25}\n", "")).find("'collapse' is required"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("delta: 0.25", "delta: 2")).find("'delta' must be in (0, 1)"), std::string::npos);
+  EXPECT_NE(error_of(with("beta2: 0.999}", "beta2: 1.5}")).find("beta2"), std::string::npos);
+  EXPECT_NE(error_of("name: [unclosed\n").find("malformed YAML"), std::string::npos);
+  EXPECT_NE(error_of(with("seeds: [3, 7]", "seeds: [3, 3]")).find("lists a seed twice"), std::string::npos);
+  EXPECT_EQ(error_of(kGood), "(no error)");
+}
+
+TEST(StudySpec, OutOfRangeRunConfigNamesTheConfig) {
+  // Each key is valid alone; the combination is not (an MLP is required for pendulum).
+  const std::string e = error_of(with("{name: ns, optimizer: nonstationary_adam}", "{name: ns, trunk: nature}"));
+  EXPECT_NE(e.find("config 'ns,lr=0.001'"), std::string::npos) << e;
+  EXPECT_NE(e.find("trunk"), std::string::npos) << e;
+}
+
+TEST(StudySpec, ShippedStudiesParseAndBareNamesResolve) {
+  for (const char* name : {"adam_betas", "adam_betas_quick"}) {
+    const StudySpec s = load_study(name);
+    EXPECT_EQ(s.name, name);
+    EXPECT_GE(s.configs.size(), 4u);
+    EXPECT_GE(s.seeds.size(), 5u);
+  }
+  EXPECT_THROW(load_study("no_such_study"), std::invalid_argument);
+}
