@@ -51,3 +51,18 @@ target_compile_definitions(kerb_studies_tests PRIVATE KERB_PPO_TRAIN_BIN="$<TARG
   KERB_STUDY_BIN="$<TARGET_FILE:study>")
 add_dependencies(kerb_studies_tests ppo-train study)
 gtest_discover_tests(kerb_studies_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Collapse regression tests: seeded Pendulum trainings judged by the study harness's detector.
+add_executable(kerb_collapse_tests collapse/test_collapse.cpp)
+target_link_libraries(kerb_collapse_tests PRIVATE kerb_studies kerb_flags GTest::gtest_main fmt::fmt)
+execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -dM -E -x c++ /dev/null OUTPUT_VARIABLE KERB_MACROS)
+set(KERB_ISA "")
+foreach(isa AVX512F AVX2 FMA AVX SSE4_2)
+  if(KERB_MACROS MATCHES "__${isa}__")
+    string(APPEND KERB_ISA "${isa} ")
+  endif()
+endforeach()
+set(KERB_BUILD_SIGNATURE "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} native=${KERB_NATIVE} ${KERB_ISA}sanitize=${KERB_SANITIZE}")
+target_compile_definitions(kerb_collapse_tests PRIVATE KERB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/golden"
+  KERB_BUILD_SIGNATURE="${KERB_BUILD_SIGNATURE}")
+gtest_discover_tests(kerb_collapse_tests PROPERTIES LABELS collapse DISCOVERY_TIMEOUT 60)
