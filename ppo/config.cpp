@@ -171,6 +171,12 @@ void set_key(PpoConfig& cfg, const std::string& key, const std::string& value) {
                               (best_d <= 3 ? "; did you mean '" + best + "'?" : "; see --print-config for the keys"));
 }
 
+std::string get_key(const PpoConfig& cfg, const std::string& key) {
+  for (const auto& b : bindings())
+    if (b.info.name == key) return b.get(cfg);
+  throw std::invalid_argument("unknown config key '" + key + "'");
+}
+
 void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string& source) {
   YAML::Node root;
   try {

@@ -72,6 +72,8 @@ const std::vector<KeyInfo>& config_keys();
 
 // Sets one key from its text form. Throws std::invalid_argument naming the key.
 void set_key(PpoConfig& cfg, const std::string& key, const std::string& value);
+// The text form of one key's value (as to_yaml writes it). Throws naming an unknown key.
+std::string get_key(const PpoConfig& cfg, const std::string& key);
 // Applies a YAML mapping (file path); unknown keys and bad values are errors naming the line.
 void apply_yaml_file(PpoConfig& cfg, const std::string& path);
 void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string& source);

@@ -104,8 +104,9 @@ std::string log_tail(const std::string& path, int lines) {
   return out;
 }
 
-// An exclusive lock on OUT/.study.lock for the life of the process; false if another holds it.
-int try_lock(const std::string& out) {
+}  // namespace
+
+int lock_directory(const std::string& out) {
   fs::create_directories(out);
   const int fd = ::open((out + "/.study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot open lock file in '" + out + "': " + std::strerror(errno));
@@ -115,6 +116,8 @@ int try_lock(const std::string& out) {
   }
   return fd;
 }
+
+namespace {
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log_path, bool passive_omp) {
   const pid_t parent = ::getpid();
@@ -185,7 +188,7 @@ std::vector<RunState> scan_runs(const StudySpec& spec) {
 int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
   if (!fs::exists(opt.ppo_train))
     throw std::invalid_argument("ppo-train not found at '" + opt.ppo_train + "'; build it or pass --ppo-train PATH");
-  const int lock = try_lock(spec.out);
+  const int lock = lock_directory(spec.out);
   if (lock < 0)
     throw std::runtime_error("another `study run` is working in '" + spec.out + "'; wait for it or stop it first");
   fs::create_directories(spec.out + "/runs");
@@ -363,7 +366,7 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
 
 void print_status(const StudySpec& spec, std::ostream& out) {
   const auto states = scan_runs(spec);
-  const int lock = try_lock(spec.out);
+  const int lock = lock_directory(spec.out);
   const bool active = lock < 0;
   if (lock >= 0) ::close(lock);
   std::map<std::string, std::map<RunStatus, int>> counts;

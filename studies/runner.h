@@ -42,6 +42,10 @@ std::string run_dir(const StudySpec& spec, const StudyRun& run);
 // `study status`: runs done/running/failed/pending per config, and an ETA.
 void print_status(const StudySpec& spec, std::ostream& out);
 
+// An exclusive lock on DIR/.study.lock held until the returned fd is closed; -1 if another
+// process holds it.
+int lock_directory(const std::string& dir);
+
 // Default ppo-train: $KERB_PPO_TRAIN, else the one built beside this program.
 std::string default_ppo_train(const char* argv0);
 

@@ -2,6 +2,7 @@
 //   study run FILE [--dry-run] [--restart-changed]   run (or continue) every (config, seed)
 //   study status FILE                                runs done/running/failed per config, ETA
 //   study report FILE                                rebuild summary.md, CSVs and plots from disk
+//   study tune FILE                                  NLopt (or random) search; trials.csv, best.yaml
 // FILE is a path, or a bare name looked up in studies/ (study run adam_betas).
 #include <iostream>
 
@@ -12,6 +13,7 @@
 #include "studies/report.h"
 #include "studies/runner.h"
 #include "studies/spec.h"
+#include "studies/tune.h"
 
 using namespace kerb::studies;
 
@@ -32,10 +34,15 @@ int main(int argc, char** argv) {
   status->add_option("file", file, "study YAML")->required();
   auto* report = app.add_subcommand("report", "rebuild a study's report from its run directories");
   report->add_option("file", file, "study YAML")->required();
+  auto* tune = app.add_subcommand("tune", "tune hyperparameters with NLopt (or random search) over training runs");
+  tune->add_option("file", file, "tuning YAML (a path, or a name in studies/)")->required();
+  tune->add_option("--ppo-train", ppo_train, "the ppo-train binary (default: the one built beside study)");
   CLI11_PARSE(app, argc, argv);
 
   std::cout.setf(std::ios::unitbuf);  // progress reaches a log file as it happens
   try {
+    if (tune->parsed())
+      return run_tune(load_tune(file), ppo_train.empty() ? default_ppo_train(argv[0]) : ppo_train, std::cout);
     const StudySpec spec = load_study(file);
     if (run->parsed()) {
       if (dry_run) {
