@@ -12,6 +12,13 @@ target_include_directories(kerb_ppo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env PRIVATE kerb_flags yaml-cpp fmt::fmt
   opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(kerb_ppo PRIVATE KERB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The commit the binaries are built from, refreshed at every build (ppo/provenance.h).
+set(KERB_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/kerb_build_info.h)
+add_custom_target(kerb_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${KERB_BUILD_INFO} -P ${PROJECT_SOURCE_DIR}/cmake/KerbBuildInfo.cmake
+  BYPRODUCTS ${KERB_BUILD_INFO} COMMENT "" VERBATIM)
+add_dependencies(kerb_ppo kerb_build_info)
+target_include_directories(kerb_ppo PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 add_executable(ppo-train apps/ppo_train.cpp)
 target_link_libraries(ppo-train PRIVATE kerb_ppo kerb_flags CLI11::CLI11 fmt::fmt)

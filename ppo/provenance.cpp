@@ -1,36 +1,17 @@
 #include "ppo/provenance.h"
 
-#include <cstdio>
-
 #include <Eigen/Core>
 #include <box2d/b2_common.h>
 #include <fmt/format.h>
 #include <opencv2/core/version.hpp>
 
+#include "kerb_build_info.h"  // generated at build time by cmake/KerbBuildInfo.cmake
+
 namespace kerb::ppo {
-namespace {
 
-std::string shell(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r")) {
-    char buf[256];
-    while (fgets(buf, sizeof buf, p)) out += buf;
-    pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
-}
+std::string source_commit() { return KERB_BUILD_COMMIT; }
 
-const std::string kGit = "git -C " + std::string(KERB_SOURCE_DIR);
-
-}  // namespace
-
-std::string source_commit() {
-  const std::string c = shell(kGit + " rev-parse HEAD");
-  return c.empty() ? "unknown" : c;
-}
-
-bool source_dirty() { return !shell(kGit + " status --porcelain --untracked-files=no").empty(); }
+bool source_dirty() { return KERB_BUILD_DIRTY != 0; }
 
 std::string versions_json() {
   return fmt::format(R"({{"eigen": "{}.{}.{}", "opencv": "{}", "box2d": "{}.{}.{}", "compiler": "{}"}})",

@@ -5,8 +5,10 @@
 
 namespace kerb::ppo {
 
+// Recorded when the binary was built (not when it runs): a study that keeps running while the
+// tree moves on still names the code that made its results.
 std::string source_commit();  // "unknown" outside a git checkout
-bool source_dirty();          // tracked files differ from the commit
+bool source_dirty();          // tracked files differed from that commit at build time
 // {"eigen": "3.4.0", "opencv": "4.6.0", "box2d": "2.4.1", "compiler": "..."} as a JSON object.
 std::string versions_json();
 

@@ -144,8 +144,15 @@ struct Trainer::Impl {
     rng.seed(cfg.seed * 1000003 + 17);
   }
 
-  void write_metadata() {
+  void write_metadata(bool resume) {
     fs::create_directories(dir);
+    if (resume && fs::exists(dir + "/run.json")) {
+      // run.json keeps how the run began; each continuation adds a line (its commit may differ).
+      append(dir + "/resumes.jsonl",
+             fmt::format("{{\"command\": \"{}\", \"commit\": \"{}\", \"dirty\": {}, \"update\": {}, \"step\": {}}}\n",
+                         info.command, source_commit(), source_dirty() ? "true" : "false", update, global_step));
+      return;
+    }
     env::write_file_atomic(dir + "/config.yaml", to_yaml(cfg));
     std::string json = "{\n";
     json += "  \"command\": \"" + info.command + "\",\n";
@@ -507,7 +514,7 @@ struct Trainer::Impl {
       next_ckpt = cfg.checkpoint_every;
       open_logs(true);
     }
-    write_metadata();
+    write_metadata(resume);
     std::cout << fmt::format("ppo-train: {} {} | {} | {} envs x {} steps, {} epochs x {} minibatches | {} | out {}\n",
                              cfg.env, spec.discrete() ? "discrete" : "continuous", model->describe(), N, T, cfg.epochs,
                              cfg.minibatches, cfg.optimizer, dir);

@@ -6,7 +6,8 @@
 // evaluation on held-out tracks; atomic checkpoints that resume bit for bit.
 //
 // The run directory holds: config.yaml (resolved), run.json (command, commit, versions),
-// updates.csv and updates.jsonl (per-update metrics), episodes.csv (training episodes, true
+// resumes.jsonl (one line per --resume), updates.csv and updates.jsonl (per-update metrics),
+// episodes.csv (training episodes, true
 // return), eval.csv (learning curve on held-out tracks), checkpoint.bin, and curve.png.
 #include <string>
 
