@@ -9,7 +9,11 @@ namespace kerb::env {
 
 CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids) : cfg_(pipeline), aids_(aids) {
   if (cfg_.as_float) throw std::invalid_argument("CarRacingEnv keeps observations as uint8; set as_float = false");
-  pipe_ = make_carracing_pipeline(cfg_, &base_);
+  // The pipeline always runs the continuous CarRacing: step() maps a discrete action to its exact
+  // continuous equivalent itself (as Gymnasium's discrete mode does inside its step).
+  PipelineConfig inner = cfg_;
+  inner.car.continuous = true;
+  pipe_ = make_carracing_pipeline(inner, &base_);
   spec_.name = cfg_.car.continuous ? "carracing" : "carracing-discrete";
   spec_.obs_shape = {std::max(1, cfg_.stack), GrayResize::kSize, GrayResize::kSize};
   spec_.obs_type = ObsType::kU8;

@@ -91,9 +91,9 @@ void write_line_plot(const std::string& path, const std::string& title, const st
     cv::putText(img, s.label, {l + 42, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {30, 30, 30}, 1, cv::LINE_AA);
     ly += 18;
   }
-  cv::putText(img, title, {l, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, title, {l, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(img, xlabel, {W / 2 - 40, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(img, ylabel, {8, t - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, ylabel, {8, t - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   save_png(path, img);
 }
 
@@ -120,8 +120,8 @@ void write_bar_plot(const std::string& path, const std::string& title, const std
     cv::putText(img, bar.label, {cx - half, H - b + 18 + 16 * int(i % 2)}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {30, 30, 30},
                 1, cv::LINE_AA);
   }
-  cv::putText(img, title, {l, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(img, ylabel, {8, t - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, title, {l, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, ylabel, {8, t - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   save_png(path, img);
 }
 

@@ -303,7 +303,11 @@ std::vector<Trial> read_trials_csv(const std::string& path, const std::vector<Pa
 namespace {
 
 StudyConfig with_values(const TuneSpec& spec, const std::string& name, const std::vector<double>& values) {
-  StudyConfig c{name, spec.study.configs.at(0).overrides};
+  StudyConfig c{name, {}};
+  for (const auto& kv : spec.study.configs.at(0).overrides) {  // a tuned key replaces the base's value
+    const bool tuned = std::any_of(spec.params.begin(), spec.params.end(), [&](const Param& p) { return p.key == kv.first; });
+    if (!tuned) c.overrides.push_back(kv);
+  }
   for (std::size_t i = 0; i < spec.params.size(); ++i) c.overrides.emplace_back(spec.params[i].key, value_text(spec.params[i], values[i]));
   return c;
 }

@@ -156,3 +156,30 @@ TEST(CarRacingEnv, TrainingAidsChangeOnlyTheLearnersReward) {
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(p.episode_done);
 }
+
+// The discrete agent env steps the 5 actions as their continuous equivalents: gas (3) is
+// {0, 0.2, 0}, steering right (1) {+0.6, 0, 0}. (The continuous API takes floats, 0.2f != 0.2, so
+// the two runs agree to float precision, not bit for bit.)
+TEST(CarRacingEnv, DiscreteActionsAreTheirContinuousEquivalents) {
+  PipelineConfig dc;
+  dc.car.continuous = false;
+  CarRacingEnv disc(dc), cont;
+  EXPECT_TRUE(disc.spec().discrete());
+  EXPECT_EQ(disc.spec().num_actions, 5);
+  std::vector<std::uint8_t> od(disc.spec().obs_bytes()), oc(od.size());
+  disc.reset(3, od.data());
+  cont.reset(3, oc.data());
+  for (int t = 0; t < 40; ++t) {
+    const bool turn = t >= 20;
+    const float da[1] = {turn ? 1.f : 3.f};
+    const float ca[3] = {turn ? 0.6f : 0.f, turn ? 0.f : 0.2f, 0.f};
+    const EnvStep a = disc.step(da, od.data()), b = cont.step(ca, oc.data());
+    ASSERT_NEAR(a.true_reward, b.true_reward, 1e-6) << t;
+    ASSERT_EQ(a.tiles_visited, b.tiles_visited) << t;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < od.size(); ++i) differ += od[i] != oc[i];
+    ASSERT_LE(differ, od.size() / 100) << "observation differs at step " << t;
+  }
+  const float bad[1] = {NAN};
+  EXPECT_THROW(disc.step(bad, od.data()), std::invalid_argument);
+}

@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "env/file_io.h"
+#include "ppo/config.h"
 #include "studies/tune.h"
 
 namespace fs = std::filesystem;
@@ -158,9 +160,46 @@ TEST(TuneFile, ParsesAndRejectsBadFilesWithClearErrors) {
 }
 
 TEST(TuneFile, ShippedTuningFilesParse) {
-  for (const char* name : {"tune_ppo", "tune_ppo_random"}) {
+  for (const char* name : {"tune_ppo", "tune_ppo_random", "tune_carracing"}) {
     const TuneSpec t = load_tune(name);
-    EXPECT_GE(t.params.size(), 5u) << name;
+    EXPECT_GE(t.params.size(), 4u) << name;
     EXPECT_FALSE(t.fresh_seeds.empty()) << name;
   }
+}
+
+// run_tune end to end on tiny Pendulum runs: trials.csv, plots, the fresh-seed comparison, and a
+// best.yaml that ppo-train's config reader takes, with each tuned key once.
+TEST(TuneRun, WritesTrialsAndABestYamlPpoTrainAccepts) {
+  const fs::path dir = fs::temp_directory_path() / ("kerb_tune_run_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string text = std::string(R"(name: tiny_tune
+base: {env: pendulum, num_envs: 2, rollout_steps: 256, epochs: 1, minibatches: 2, beta1: 0.9}
+search:
+  lr: {min: 1e-4, max: 1e-2, scale: log}
+  beta1: {min: 0.8, max: 0.99, scale: log1m}
+algorithm: LN_SBPLX
+max_evals: 3
+seeds: [1]
+fresh_seeds: [9]
+budget: 2048
+eval: {every: 1024, episodes: 1}
+workers: 1
+threads: 1
+collapse: {threshold: -1300, floor: -1500}
+bootstrap: {reps: 200}
+out: )") + (dir / "out").string() + "\n";
+  kerb::env::write_file_atomic((dir / "t.yaml").string(), text);
+  std::ostringstream log;
+  ASSERT_EQ(run_tune(load_tune((dir / "t.yaml").string()), KERB_PPO_TRAIN_BIN, log), 0) << log.str();
+  const auto trials = read_trials_csv((dir / "out/trials.csv").string(), load_tune((dir / "t.yaml").string()).params);
+  EXPECT_EQ(trials.size(), 3u);
+  for (const char* f : {"best.yaml", "tune.md", "objective.png", "param_lr.png", "final/summary.md"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  const std::string best = kerb::env::read_file((dir / "out/best.yaml").string());
+  EXPECT_EQ(best.find("beta1:"), best.rfind("beta1:")) << best;  // the tuned value replaces the base's
+  kerb::ppo::PpoConfig cfg = kerb::ppo::defaults_for("pendulum");
+  EXPECT_NO_THROW(kerb::ppo::apply_yaml_file(cfg, (dir / "out/best.yaml").string()));
+  EXPECT_NE(log.str().find("fresh seeds"), std::string::npos);
+  fs::remove_all(dir);
 }
