@@ -5,7 +5,9 @@ execute_process(COMMAND git -C "${SRC}" rev-parse HEAD OUTPUT_VARIABLE commit OU
 if(NOT rc EQUAL 0 OR commit STREQUAL "")
   set(commit "unknown")
 endif()
-execute_process(COMMAND git -C "${SRC}" status --porcelain --untracked-files=no OUTPUT_VARIABLE changes ERROR_QUIET)
+# results/ holds outputs, not code: edits there do not make a binary dirty.
+execute_process(COMMAND git -C "${SRC}" status --porcelain --untracked-files=no -- . ":!results" OUTPUT_VARIABLE changes
+                ERROR_QUIET)
 if(changes STREQUAL "")
   set(dirty 0)
 else()
