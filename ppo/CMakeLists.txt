@@ -11,7 +11,6 @@ add_library(kerb_ppo config.cpp provenance.cpp csv_table.cpp actor_critic.cpp ga
 target_include_directories(kerb_ppo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env PRIVATE kerb_flags yaml-cpp fmt::fmt
   opencv_imgproc opencv_imgcodecs)
-target_compile_definitions(kerb_ppo PRIVATE KERB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The commit the binaries are built from, refreshed at every build (ppo/provenance.h).
 set(KERB_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/kerb_build_info.h)
 add_custom_target(kerb_build_info
