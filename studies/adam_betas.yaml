@@ -3,7 +3,7 @@
 # blame Adam's beta1 < beta2 and propose equal betas. Four beta pairs, everything else Kerb's
 # CarRacing continuous defaults, except a constant learning rate: annealing to zero (the default
 # recipe) shrinks every step late in training and would hide exactly the effect under study.
-# Run: study run adam_betas   (about 65 min a run on one core; resumable, commit runs as they finish)
+# Run: study run adam_betas   (about 40 min a run per core; resumable, commit runs as they finish)
 name: adam_betas
 description: >-
   PPO on CarRacing-v3 (continuous, pixels), Kerb defaults with a constant learning rate 2.5e-4;
@@ -22,8 +22,8 @@ configs:
 seeds: 5
 budget: 1000000
 eval: {every: 50000, episodes: 8}
-workers: 1
-threads: 1   # one core: the other stays free for builds and other work without stalling this one
+workers: 2   # two 1-thread runs side by side
+threads: 1   # a 1-thread run made 430-570 agent steps/s here, a 2-thread run 450-470: two 1-thread runs do ~2x the work
 # Collapse: the smoothed peak passed 300 and the mean of the last 4 evaluations lost more than 30%
 # of it. CarRacing's "nothing learned" return is about -50 to 0, so floor 0.
 collapse: {smooth: 3, final_window: 4, threshold: 300, delta: 0.3, floor: 0}
