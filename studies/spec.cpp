@@ -106,6 +106,7 @@ std::string safe_name(std::string s) {
 }  // namespace
 
 std::string where(const std::string& path, const YAML::Node& node) {
+  if (!node.IsDefined()) return path;  // an absent key has no line
   const auto m = node.Mark();
   return m.line >= 0 ? fmt::format("{}:{}", path, m.line + 1) : path;
 }
@@ -162,7 +163,8 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   s.text = text;
   s.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
   if (s.name.empty() || safe_name(s.name) != s.name || s.name.find(',') != std::string::npos)
-    fail(path, root["name"], "'name' must be a plain file name (letters, digits, . - _)");
+    fail(path, root["name"], "'name' must be a plain file name (letters, digits, . - _): set `name:` when the "
+                             "file's name is not one");
   if (root["description"]) s.description = root["description"].as<std::string>();
 
   std::vector<std::pair<std::string, std::string>> base;

@@ -106,6 +106,13 @@ TEST(StudySpec, ErrorsNameTheLineAndTheFix) {
   EXPECT_NE(error_of("name: [unclosed\n").find("malformed YAML"), std::string::npos);
   EXPECT_NE(error_of(with("seeds: [3, 7]", "seeds: [3, 3]")).find("lists a seed twice"), std::string::npos);
   EXPECT_EQ(error_of(kGood), "(no error)");
+  // No `name:` and a file name that cannot name a directory.
+  try {
+    parse_study(with("name: demo\n", ""), "dir/my study.yaml");
+    FAIL() << "a study named by an unsafe file stem was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("set `name:`"), std::string::npos) << e.what();
+  }
 }
 
 TEST(StudySpec, OutOfRangeRunConfigNamesTheConfig) {
