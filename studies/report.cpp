@@ -179,11 +179,30 @@ void write_report(const StudySpec& spec, std::ostream& log) {
   std::string md = fmt::format("# Study `{}`\n\n", spec.name);
   if (!spec.description.empty()) md += spec.description + "\n\n";
   md += fmt::format(
-      "Reproduce: `study run {}` (then `study report {}`). Report built {} at commit `{}`{}.\n\n"
+      "Reproduce: `study run {}` (then `study report {}`). Report written {} by `study` of commit `{}`{}.\n\n"
       "{} of {} runs finished ({} configs x {} seeds, {} agent steps each); {} unfinished runs are not in the "
       "tables.\n\n",
       spec.path, spec.path, now_utc(), ppo::source_commit(), ppo::source_dirty() ? " (with uncommitted changes)" : "",
       rep.runs.size(), spec.runs.size(), spec.configs.size(), spec.seeds.size(), spec.budget, rep.unfinished);
+  // Which code made the runs: the commit in each run's run.json (and of any --resume).
+  std::map<std::string, int> commits;
+  for (const auto& r : rep.runs) {
+    const std::string dir = spec.out + "/runs/" + r.id;
+    try {
+      const auto j = nlohmann::json::parse(env::read_file(dir + "/run.json"));
+      std::string c = j.value("commit", "unknown").substr(0, 7);
+      if (j.value("dirty", false)) c += " (dirty)";
+      commits[c] += 1;
+    } catch (const std::exception&) {
+      commits["unknown"] += 1;
+    }
+  }
+  std::string made_by;
+  for (const auto& [c, n] : commits)
+    if (n > 0) made_by += fmt::format("{}`{}` ({} runs)", made_by.empty() ? "" : ", ", c, n);
+  if (!made_by.empty())
+    md += "Runs started by commit " + made_by +
+          "; a run continued by another binary lists it in its `resumes.jsonl`.\n\n";
   md += fmt::format(
       "**Metrics** (studies/metrics.h): smoothed = trailing mean of {} evaluations; final = mean of the last {}; "
       "peak = max smoothed; AUC = time-average of the curve. **Collapse rule**: peak >= {} and final < peak - {} x "
