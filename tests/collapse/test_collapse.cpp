@@ -152,8 +152,8 @@ TEST(Broken, ControlGamma0999IsHealthy) { expect_healthy("control_gamma0.999", {
 
 // The golden curve: adam_ppo seed 1, the run of Healthy.AdamPpoSeed1. Exact to the CSV's 4
 // decimals on the machine kind that made it (same compiler and instruction set: float results
-// depend on -march=native's FMA and vector width). Regenerate deliberately, after a change that
-// is meant to alter training, with KERB_REGENERATE_GOLDEN=1 ctest -R Golden (see tests/data/golden/README.md).
+// depend on -march=native's FMA and vector width); within a stated tolerance on another build. Regenerate deliberately,
+// after a change meant to alter training, with KERB_REGENERATE_GOLDEN=1 ctest -R Golden (tests/data/golden/README.md).
 TEST(Golden, AdamPpoSeed1ReproducesTheStoredCurve) {
   const std::string golden = std::string(KERB_GOLDEN_DIR) + "/pendulum_adam_ppo_seed1.csv";
   const std::string build = KERB_BUILD_SIGNATURE;
@@ -164,8 +164,7 @@ TEST(Golden, AdamPpoSeed1ReproducesTheStoredCurve) {
     const auto ev = ppo::read_csv_table(o.dir + "/eval.csv");
     for (std::size_t i = 0; i < ev.rows.size(); ++i)
       text += fmt::format("{:.0f},{:.4f}\n", ev.col("step")[i], ev.col("mean")[i]);
-    env::write_file_atomic(golden, text);
-    GTEST_SKIP() << "regenerated " << golden;
+    env::write_file_atomic(golden, text);  // then compared like any other run below
   }
   std::ifstream f(golden);
   ASSERT_TRUE(f) << "no golden curve at " << golden << "; make it with KERB_REGENERATE_GOLDEN=1";
@@ -177,16 +176,29 @@ TEST(Golden, AdamPpoSeed1ReproducesTheStoredCurve) {
     const auto c = line.find(',');
     want.emplace_back(std::stod(line.substr(0, c)), std::stod(line.substr(c + 1)));
   }
-  if (stored_build != build)
-    GTEST_SKIP() << "the golden curve was made by another build (" << stored_build << "; this is " << build
-                 << "): floats differ across instruction sets. Regenerate it on this machine kind.";
   ASSERT_EQ(o.curve.values.size(), want.size()) << o.what;
+  // Same build signature: every evaluation to the CSV's 4 decimals. Another instruction set or
+  // compiler changes float rounding and the trajectory drifts, so there the stated tolerance is the
+  // learning outcome: every step the same, and peak and final (as the detector computes them) within
+  // kCrossBuildTolerance of the stored curve's.
+  constexpr double kCrossBuildTolerance = 60;  // ~3 seed std of the final score (calibration: ~19)
+  const bool same_build = stored_build == build;
+  std::vector<double> steps, values;
+  for (const auto& [st, v] : want) steps.push_back(st), values.push_back(v);
+  const auto stored = studies::curve_metrics(steps, values, rule());
   for (std::size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(o.curve.steps[i], want[i].first);
-    EXPECT_NEAR(o.curve.values[i], want[i].second, 1e-4)
-        << "evaluation " << i << " at step " << want[i].first << " changed: training behaviour is not what it was.\n"
-        << "If the change was meant to alter training, regenerate: KERB_REGENERATE_GOLDEN=1 ctest -R Golden\n"
-        << o.what;
+    if (same_build)
+      EXPECT_NEAR(o.curve.values[i], want[i].second, 1e-4)
+          << "evaluation " << i << " at step " << want[i].first << " changed: training behaviour is not what it was.\n"
+          << "If the change was meant to alter training, regenerate: KERB_REGENERATE_GOLDEN=1 ctest -R Golden\n"
+          << o.what;
+  }
+  if (!same_build) {
+    EXPECT_NEAR(o.curve.metrics.peak, stored.peak, kCrossBuildTolerance)
+        << "golden made by " << stored_build << ", this build is " << build << "\n" << o.what;
+    EXPECT_NEAR(o.curve.metrics.final, stored.final, kCrossBuildTolerance)
+        << "golden made by " << stored_build << ", this build is " << build << "\n" << o.what;
   }
   fs::remove_all(o.dir);
 }
