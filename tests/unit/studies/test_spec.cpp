@@ -1,6 +1,8 @@
 // Study files: parsing, sweep expansion, resolved run configs, and errors that name the line.
 #include <gtest/gtest.h>
 
+#include "yaml_errors.h"
+
 #include "studies/spec.h"
 
 using namespace kerb::studies;
@@ -24,20 +26,9 @@ bootstrap: {reps: 500}
 )";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_study(text, "t.yaml");
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return kerb::test::yaml_error([](const std::string& t, const std::string& p) { return parse_study(t, p); }, text);
 }
-
-std::string with(const std::string& from, const std::string& to) {
-  std::string s = kGood;
-  const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return s.replace(at, from.size(), to);
-}
+std::string with(const std::string& from, const std::string& to) { return kerb::test::replaced(kGood, from, to); }
 
 }  // namespace
 

@@ -1,6 +1,8 @@
 // study tune's engine, apart from PPO: the unit-box mapping, each named NLopt algorithm (and
 // random search) on a smooth test function, resume from trials.csv, and bad tuning files.
 #include <gtest/gtest.h>
+
+#include "yaml_errors.h"
 #include <unistd.h>
 
 #include <cmath>
@@ -41,18 +43,9 @@ collapse: {threshold: -1300, floor: -1500}
 )";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_tune(text, "t.yaml");
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return kerb::test::yaml_error([](const std::string& t, const std::string& p) { return parse_tune(t, p); }, text);
 }
-
-std::string with(const std::string& from, const std::string& to) {
-  std::string s = kTune;
-  return s.replace(s.find(from), from.size(), to);
-}
+std::string with(const std::string& from, const std::string& to) { return kerb::test::replaced(kTune, from, to); }
 
 }  // namespace
 
