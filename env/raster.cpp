@@ -11,19 +11,31 @@ namespace {
 struct Edge {
   // d(x, y) = a x + b y + c >= 0 inside, |(a, b)| = 1.
   double a, b, c;
-  double inv_a;      // 1 / a, for the per-row span ends
-  double ylo, yhi;   // the edge's vertical extent
-  double lo, hi, w;  // coverage shape and half-extent of the pixel's projection on the normal
-  bool hard;
+  int row0, row1;    // rows where the edge bounds the span (its vertical extent, widened)
+  PixelCoverage cover;
+  bool hard, flat;   // flat: |a| ~ 0, the edge bounds rows, not spans
+  // Soft, not flat: on the row through yc, pixels with centre x > any0 + slope yc have some coverage
+  // and those with x >= full0 + slope yc full coverage (a > 0; reversed for a < 0).
+  double any0, full0, slope;
   // Hard edges: canonical endpoints (p below q, ties by x) so both polygons sharing the edge get the
   // same crossing arithmetic.
   Pt p, q;
+  double dxdy;  // (q.x - p.x) / (q.y - p.y), when not horizontal
 };
 
+// On one row, the pixels [first, last] where a soft edge covers partially (elsewhere in the span it
+// covers fully), so a pixel's coverage multiplies only the edges that actually cut it.
+struct Partial {
+  int first, last;
+  const Edge* e;
+};
+
+// Coverage in 1/256ths, rounded: within half a level of the exact blend, at integer cost.
 inline void blend(std::uint8_t* px, Rgb8 c, double cov) {
-  px[0] = static_cast<std::uint8_t>(px[0] + (c.r - px[0]) * cov + 0.5);
-  px[1] = static_cast<std::uint8_t>(px[1] + (c.g - px[1]) * cov + 0.5);
-  px[2] = static_cast<std::uint8_t>(px[2] + (c.b - px[2]) * cov + 0.5);
+  const int w = static_cast<int>(cov * 256 + 0.5);
+  px[0] = static_cast<std::uint8_t>(px[0] + (((c.r - px[0]) * w + 128) >> 8));
+  px[1] = static_cast<std::uint8_t>(px[1] + (((c.g - px[1]) * w + 128) >> 8));
+  px[2] = static_cast<std::uint8_t>(px[2] + (((c.b - px[2]) * w + 128) >> 8));
 }
 
 }  // namespace
@@ -31,18 +43,23 @@ inline void blend(std::uint8_t* px, Rgb8 c, double cov) {
 Raster::Raster(cv::Mat& image) : img_(image), w_(image.cols), h_(image.rows) {}
 
 void Raster::clear(Rgb8 c) {
-  for (int y = 0; y < h_; ++y) solid_span(img_.ptr<std::uint8_t>(y), 0, w_ - 1, c);
+  if (h_ == 0) return;
+  const SolidRun run(c);
+  std::uint8_t* first = img_.ptr<std::uint8_t>(0);
+  solid_span(first, 0, w_ - 1, run);
+  for (int y = 1; y < h_; ++y) std::memcpy(img_.ptr<std::uint8_t>(y), first, 3 * static_cast<std::size_t>(w_));
 }
 
-void Raster::solid_span(std::uint8_t* row, int x0, int x1, Rgb8 c) {
+Raster::SolidRun::SolidRun(Rgb8 c) {
+  for (int i = 0; i < 32; ++i) bytes[3 * i] = c.r, bytes[3 * i + 1] = c.g, bytes[3 * i + 2] = c.b;
+}
+
+void Raster::solid_span(std::uint8_t* row, int x0, int x1, const SolidRun& run) {
   if (x1 < x0) return;
-  if (!pattern_valid_ || pattern_color_.r != c.r || pattern_color_.g != c.g || pattern_color_.b != c.b) {
-    pattern_.resize(3 * static_cast<std::size_t>(w_));
-    for (int i = 0; i < w_; ++i) pattern_[3 * i] = c.r, pattern_[3 * i + 1] = c.g, pattern_[3 * i + 2] = c.b;
-    pattern_color_ = c;
-    pattern_valid_ = true;
-  }
-  std::memcpy(row + 3 * x0, pattern_.data(), 3 * static_cast<std::size_t>(x1 - x0 + 1));
+  std::uint8_t* d = row + 3 * x0;
+  std::size_t n = 3 * static_cast<std::size_t>(x1 - x0 + 1);
+  for (; n >= sizeof run.bytes; n -= sizeof run.bytes, d += sizeof run.bytes) std::memcpy(d, run.bytes, sizeof run.bytes);
+  std::memcpy(d, run.bytes, n);
 }
 
 void Raster::blit(const cv::Mat& src, int x, int y) {
@@ -77,16 +94,26 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     e.a = -dy / len * orient;
     e.b = dx / len * orient;
     e.c = -(e.a * p.x + e.b * p.y);
-    e.inv_a = std::abs(e.a) < 1e-9 ? 0.0 : 1.0 / e.a;
     e.hard = (hard_edges >> i) & 1u;
-    e.lo = std::min(std::abs(e.a), std::abs(e.b));
-    e.hi = std::max(std::abs(e.a), std::abs(e.b));
-    e.w = e.hard ? 0.0 : 0.5 * (e.lo + e.hi);
-    e.ylo = std::min(p.y, q.y);
-    e.yhi = std::max(p.y, q.y);
+    e.flat = std::abs(e.a) < 1e-9;
+    if (!e.hard) e.cover = PixelCoverage(std::min(std::abs(e.a), std::abs(e.b)), std::max(std::abs(e.a), std::abs(e.b)));
+    const double w = e.hard ? 0.0 : e.cover.w;
+    if (!e.flat) {
+      // Any coverage: a xc + b yc + c > -w; full coverage: >= w; xc = xi + 0.5.
+      const double inv_a = 1.0 / e.a;
+      e.any0 = (-w - e.c) * inv_a - 0.5;
+      e.full0 = (w - e.c) * inv_a - 0.5;
+      e.slope = -e.b * inv_a;
+    }
+    // On a row of a convex polygon only the edges crossing it bound the span; edges more than a
+    // couple of pixels away vertically are implied by them (up to slivers thinner than a pixel).
+    // Clamped to the image's rows, so the int conversion cannot overflow.
+    e.row0 = static_cast<int>(std::floor(std::clamp(std::min(p.y, q.y), -8.0, h_ + 8.0))) - 3;
+    e.row1 = static_cast<int>(std::ceil(std::clamp(std::max(p.y, q.y), -8.0, h_ + 8.0))) + 2;
     const bool p_first = p.y < q.y || (p.y == q.y && p.x < q.x);
     e.p = p_first ? p : q;
     e.q = p_first ? q : p;
+    e.dxdy = e.p.y == e.q.y ? 0.0 : (e.q.x - e.p.x) / (e.q.y - e.p.y);
   }
 
   const int y0 = std::max(0, static_cast<int>(std::floor(ymin)));
@@ -94,56 +121,55 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
   const int bx0 = std::max(0, static_cast<int>(std::floor(xmin)));
   const int bx1 = std::min(w_ - 1, static_cast<int>(std::ceil(xmax)) - 1);
   const int kBig = std::numeric_limits<int>::max() / 2;
+  const SolidRun run(color);
+  auto clampi = [&](double f) { return f < -kBig ? -kBig : (f > kBig ? kBig : static_cast<int>(f)); };
   for (int yi = y0; yi <= y1; ++yi) {
     const double yc = yi + 0.5;
     double row_factor = 1.0;
     int lo_any = bx0, hi_any = bx1;   // pixels with any coverage
     int lo_full = -kBig, hi_full = kBig;  // pixels covered fully by every non-horizontal edge
     bool empty = false;
-    // On a row of a convex polygon only the edges crossing it bound the span; edges more than a
-    // couple of pixels away vertically are implied by them (up to slivers thinner than a pixel).
-    int active[8];
-    int na = 0;
-    for (int k = 0; k < ne; ++k)
-      if (edges[k].ylo <= yi + 3 && edges[k].yhi >= yi - 2) active[na++] = k;
-    for (int ka = 0; ka < na && !empty; ++ka) {
-      const Edge& e = edges[active[ka]];
+    Partial parts[8];
+    int np = 0;
+    for (int k = 0; k < ne && !empty; ++k) {
+      const Edge& e = edges[k];
+      if (yi < e.row0 || yi > e.row1) continue;
       if (e.hard) {
         if (e.p.y == e.q.y) {  // horizontal: the whole row is on one side
           const bool above = yc > e.p.y;
           if ((e.b > 0) != above) empty = true;
           continue;
         }
-        const double xs = e.p.x + (yc - e.p.y) * (e.q.x - e.p.x) / (e.q.y - e.p.y);
+        const double xs = e.p.x + (yc - e.p.y) * e.dxdy;
         const double kf = std::floor(xs - 0.5);
         if (e.a > 0) {  // inside: xc > xs
           const int lim = kf < -kBig ? -kBig : (kf > kBig ? kBig : static_cast<int>(kf) + 1);
           lo_any = std::max(lo_any, lim);
           lo_full = std::max(lo_full, lim);
         } else {  // inside: xc <= xs
-          const int lim = kf < -kBig ? -kBig : (kf > kBig ? kBig : static_cast<int>(kf));
+          const int lim = clampi(kf);
           hi_any = std::min(hi_any, lim);
           hi_full = std::min(hi_full, lim);
         }
         continue;
       }
-      const double base = e.b * yc + e.c;
-      if (std::abs(e.a) < 1e-9) {
-        const double cov = halfplane_coverage(base, e.lo, e.hi);
+      if (e.flat) {
+        const double cov = e.cover(e.b * yc + e.c);
         if (cov <= 0) empty = true;
         row_factor *= cov;
         continue;
       }
-      // Any coverage: a xc + base > -w. Full coverage: a xc + base >= w.
-      const double x_any = (-e.w - base) * e.inv_a - 0.5;
-      const double x_full = (e.w - base) * e.inv_a - 0.5;
-      auto clampi = [&](double f) { return f < -kBig ? -kBig : (f > kBig ? kBig : static_cast<int>(f)); };
+      const double x_any = e.any0 + e.slope * yc, x_full = e.full0 + e.slope * yc;
       if (e.a > 0) {
-        lo_any = std::max(lo_any, clampi(std::floor(x_any)));
-        lo_full = std::max(lo_full, clampi(std::ceil(x_full)));
+        const int first = clampi(std::floor(x_any)), full = clampi(std::ceil(x_full));
+        lo_any = std::max(lo_any, first);
+        lo_full = std::max(lo_full, full);
+        parts[np++] = {first, full - 1, &e};
       } else {
-        hi_any = std::min(hi_any, clampi(std::ceil(x_any)));
-        hi_full = std::min(hi_full, clampi(std::floor(x_full)));
+        const int last = clampi(std::ceil(x_any)), full = clampi(std::floor(x_full));
+        hi_any = std::min(hi_any, last);
+        hi_full = std::min(hi_full, full);
+        parts[np++] = {full + 1, last, &e};
       }
     }
     if (empty || lo_any > hi_any || row_factor <= 0) continue;
@@ -151,10 +177,11 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     auto edge_pixel = [&](int xi) {
       const double xc = xi + 0.5;
       double cov = row_factor;
-      for (int ka = 0; ka < na && cov > 0; ++ka) {
-        const Edge& e = edges[active[ka]];
-        if (e.hard || std::abs(e.a) < 1e-9) continue;
-        cov *= halfplane_coverage(e.a * xc + e.b * yc + e.c, e.lo, e.hi);
+      for (int k = 0; k < np; ++k) {
+        const Partial& pp = parts[k];
+        if (xi < pp.first || xi > pp.last) continue;
+        const Edge& e = *pp.e;
+        cov *= e.cover(e.a * xc + e.b * yc + e.c);
       }
       if (cov <= 0) return;
       std::uint8_t* px = row + 3 * xi;
@@ -164,18 +191,14 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
         blend(px, color, cov);
       }
     };
-    if (row_factor < 1.0 || lo_full > hi_full) {
-      for (int xi = lo_any; xi <= hi_any; ++xi) edge_pixel(xi);
-      continue;
-    }
     const int fa = std::max(lo_full, lo_any), fb = std::min(hi_full, hi_any);
-    if (fa > fb) {
+    if (row_factor < 1.0 || fa > fb) {
       for (int xi = lo_any; xi <= hi_any; ++xi) edge_pixel(xi);
       continue;
     }
     for (int xi = lo_any; xi < fa; ++xi) edge_pixel(xi);
-    solid_span(row, fa, fb, color);
-    for (int xi = std::max(fb + 1, lo_any); xi <= hi_any; ++xi) edge_pixel(xi);
+    solid_span(row, fa, fb, run);
+    for (int xi = fb + 1; xi <= hi_any; ++xi) edge_pixel(xi);
   }
 }
 

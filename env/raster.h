@@ -8,7 +8,6 @@
 // are for seams between adjacent polygons: two quads sharing a hard edge partition the pixels
 // exactly, so no background bleeds through the seam and nothing is covered twice.
 #include <cstdint>
-#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -37,28 +36,39 @@ class Raster {
   int height() const { return h_; }
 
  private:
-  void solid_span(std::uint8_t* row, int x0, int x1, Rgb8 c);  // pixels [x0, x1]
+  // 32 pixels of one colour (96 bytes: whole pixels and whole vector registers), copied span by span.
+  struct SolidRun {
+    explicit SolidRun(Rgb8 c);
+    alignas(32) std::uint8_t bytes[96];
+  };
+  void solid_span(std::uint8_t* row, int x0, int x1, const SolidRun& run);  // pixels [x0, x1]
 
   cv::Mat& img_;
   int w_, h_;
-  // One row of the last solid colour, so spans are memcpy'd rather than stored byte by byte.
-  std::vector<std::uint8_t> pattern_;
-  Rgb8 pattern_color_{};
-  bool pattern_valid_ = false;
 };
 
-// Fraction of a unit pixel square on the inside of a line at signed distance d from its centre,
-// the line's unit normal having components of magnitude lo <= hi.
-inline double halfplane_coverage(double d, double lo, double hi) {
-  const double w = 0.5 * (lo + hi);
-  const double t = d + w;
-  if (t <= 0) return 0;
-  if (t >= 2 * w) return 1;
-  if (lo < 1e-6) return d + 0.5 < 0 ? 0 : (d + 0.5 > 1 ? 1 : d + 0.5);
-  if (t < lo) return t * t / (2 * lo * hi);
-  if (t < hi) return (t - 0.5 * lo) / hi;
-  const double u = 2 * w - t;
-  return 1 - u * u / (2 * lo * hi);
-}
+// Fraction of a unit pixel square on the inside of a line at signed distance d from its centre, for
+// a line whose unit normal has components of magnitude lo <= hi. The reciprocals are taken once per
+// edge: this runs for every anti-aliased pixel.
+struct PixelCoverage {
+  PixelCoverage() = default;
+  PixelCoverage(double lo, double hi)
+      : lo(lo), w(0.5 * (lo + hi)), axis(lo < 1e-6), inv_hi(1 / hi), inv_2lohi(axis ? 0.0 : 1 / (2 * lo * hi)) {}
+  double operator()(double d) const {
+    const double t = d + w;
+    if (t <= 0) return 0;
+    if (t >= 2 * w) return 1;
+    if (axis) return d + 0.5 < 0 ? 0 : (d + 0.5 > 1 ? 1 : d + 0.5);
+    if (t < lo) return t * t * inv_2lohi;
+    if (t < 2 * w - lo) return (t - 0.5 * lo) * inv_hi;  // 2w - lo = hi
+    const double u = 2 * w - t;
+    return 1 - u * u * inv_2lohi;
+  }
+  double lo = 0, w = 0.5;  // w: half the pixel's extent along the normal
+  bool axis = true;
+  double inv_hi = 1, inv_2lohi = 0;
+};
+
+inline double halfplane_coverage(double d, double lo, double hi) { return PixelCoverage(lo, hi)(d); }
 
 }  // namespace kerb::env

@@ -88,10 +88,14 @@ const cv::Mat& Renderer::glyph(char c, int pos, int len, int w, int h) {
 void Renderer::draw_score(const std::string& text, cv::Mat& out) {
   const double sx = static_cast<double>(out.cols) / kWindowW, sy = static_cast<double>(out.rows) / kWindowH;
   const int w = static_cast<int>(std::lround(125 * sx)), h = static_cast<int>(std::lround(100 * sy));
-  score_.create(h, w, CV_8UC3);
-  score_.setTo(cv::Scalar(0, 0, 0));
-  const int len = static_cast<int>(text.size());
-  for (int i = 0; i < len; ++i) cv::max(score_, glyph(text[i], i, len, w, h), score_);
+  // The shown score changes a few times a second at most: composite its glyphs only then.
+  if (text != score_text_ || score_.cols != w || score_.rows != h) {
+    score_.create(h, w, CV_8UC3);
+    score_.setTo(cv::Scalar(0, 0, 0));
+    const int len = static_cast<int>(text.size());
+    for (int i = 0; i < len; ++i) cv::max(score_, glyph(text[i], i, len, w, h), score_);
+    score_text_ = text;
+  }
   Raster(out).blit(score_, 0, static_cast<int>(std::lround(700 * sy)));
 }
 
@@ -103,13 +107,17 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   const double angle = -s.hull.angle;
   const Camera cam{zoom, std::cos(angle), std::sin(angle), s.hull.x, s.hull.y, sx, sy};
 
-  // Background square (never culled), then grass patches, then road and kerbs. When the square
-  // covers the whole image (almost always), filling it is a plain clear.
-  bool bg_covers = true;
+  // The world-space bounding box of what the image shows.
+  double vx0 = 1e300, vx1 = -1e300, vy0 = 1e300, vy1 = -1e300;
   for (const Pt corner : {Pt{0, 0}, Pt{double(out.cols), 0}, Pt{0, double(out.rows)}, Pt{double(out.cols), double(out.rows)}}) {
     const Vec2d w = cam.unmap(corner.x, corner.y);
-    bg_covers = bg_covers && std::abs(w.x) < kPlayfield - 1 && std::abs(w.y) < kPlayfield - 1;
+    vx0 = std::min(vx0, w.x), vx1 = std::max(vx1, w.x), vy0 = std::min(vy0, w.y), vy1 = std::max(vy1, w.y);
   }
+
+  // Background square (never culled), then grass patches, then road and kerbs. When the square
+  // covers the whole image (almost always), filling it is a plain clear.
+  const double inner = kPlayfield - 1;
+  const bool bg_covers = vx0 > -inner && vx1 < inner && vy0 > -inner && vy1 < inner;
   if (bg_covers) {
     r.clear(to8(s.bg_color));
   } else {
@@ -118,19 +126,28 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
     const Pt q[4] = {cam.map(b, b), cam.map(b, -b), cam.map(-b, -b), cam.map(-b, b)};
     r.fill_convex(q, 4, to8(s.bg_color));
   }
-  // A shape whose bounding circle, mapped to the output, misses the image cannot show.
+  // A shape whose bounding circle, mapped to the output, misses the image cannot show. Most shapes
+  // are far away, so a world-space box test (a superset of the exact one) rejects them before the
+  // camera transform.
   const double px_per_unit = zoom * std::max(sx, sy);
   auto visible = [&](double wx, double wy, double radius) {
     const Pt c = cam.map(wx, wy);
     const double m = radius * px_per_unit + 1;
     return c.x > -m && c.y > -m && c.x < out.cols + m && c.y < out.rows + m;
   };
+  // An output-space margin of m pixels is at most m * world_per_px world units in any direction.
+  const double world_per_px = std::sqrt(1 / (sx * sx) + 1 / (sy * sy)) / zoom;
+  auto margin = [&](double radius) { return (radius * px_per_unit + 1) * world_per_px; };
+  auto near_x = [&](double wx, double m) { return wx > vx0 - m && wx < vx1 + m; };
+  auto near_y = [&](double wy, double m) { return wy > vy0 - m && wy < vy1 + m; };
   const Rgb8 grass = to8(s.grass_color);
+  const double grass_margin = margin(kGrassDim * 0.7072);
   for (int gx = -20; gx < 20; gx += 2) {
+    if (!near_x(kGrassDim * gx + kGrassDim / 2, grass_margin)) continue;
     for (int gy = -20; gy < 20; gy += 2) {
       const double x0 = kGrassDim * gx, y0 = kGrassDim * gy;
       const double ccx = x0 + kGrassDim / 2, ccy = y0 + kGrassDim / 2;
-      if (!visible(ccx, ccy, kGrassDim * 0.7072)) continue;
+      if (!near_y(ccy, grass_margin) || !visible(ccx, ccy, kGrassDim * 0.7072)) continue;
       const Pt q[4] = {cam.map(x0 + kGrassDim, y0), cam.map(x0, y0), cam.map(x0, y0 + kGrassDim),
                        cam.map(x0 + kGrassDim, y0 + kGrassDim)};
       r.fill_convex(q, 4, grass);
@@ -138,7 +155,8 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   }
   if (s.road) {
     for (const RoadPoly& p : *s.road) {
-      if (!visible(p.centre.x, p.centre.y, p.radius)) continue;
+      const double m = margin(p.radius);
+      if (!near_x(p.centre.x, m) || !near_y(p.centre.y, m) || !visible(p.centre.x, p.centre.y, p.radius)) continue;
       const Pt q[4] = {cam.map(p.quad[0].x, p.quad[0].y), cam.map(p.quad[1].x, p.quad[1].y),
                        cam.map(p.quad[2].x, p.quad[2].y), cam.map(p.quad[3].x, p.quad[3].y)};
       // Seams between consecutive tiles (edges 0 and 2) are hard so the strip has no cracks;

@@ -59,6 +59,7 @@ class Renderer {
   };
   std::vector<Glyph> glyphs_;
   cv::Mat hi_res_, score_;
+  std::string score_text_;  // what score_ shows
 };
 
 }  // namespace kerb::env

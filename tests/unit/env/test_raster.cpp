@@ -82,3 +82,73 @@ TEST(Raster, ClipsToTheImage) {
   r.fill_convex(away, 3, {1, 1, 1});
   EXPECT_EQ(cv::countNonZero(img.reshape(1) == 9), 8 * 8 * 3);
 }
+
+namespace {
+// Exact-enough coverage by supersampling: the fraction of a 32x32 grid of sample points of the
+// pixel inside the convex polygon (either winding).
+double supersampled(const Pt* v, int n, int px, int py) {
+  constexpr int kSub = 32;
+  double area2 = 0;
+  for (int i = 0; i < n; ++i) area2 += v[i].x * v[(i + 1) % n].y - v[(i + 1) % n].x * v[i].y;
+  int inside = 0;
+  for (int sy = 0; sy < kSub; ++sy)
+    for (int sx = 0; sx < kSub; ++sx) {
+      const double x = px + (sx + 0.5) / kSub, y = py + (sy + 0.5) / kSub;
+      bool in = true;
+      for (int i = 0; i < n && in; ++i) {
+        const Pt& p = v[i];
+        const Pt& q = v[(i + 1) % n];
+        in = ((q.x - p.x) * (y - p.y) - (q.y - p.y) * (x - p.x)) * area2 >= 0;
+      }
+      inside += in;
+    }
+  return static_cast<double>(inside) / (kSub * kSub);
+}
+}  // namespace
+
+// Random convex polygons (quads and octagons, thin and fat, every angle, partly off the image) against
+// supersampled coverage. Where one edge alone cuts a pixel the rasteriser's coverage is exact, so
+// every such pixel must match to 8-bit rounding plus sampling error. (Where two edges cut the same
+// pixel it multiplies their coverages, an approximation: exact for perpendicular edges, not for a
+// sliver thinner than a pixel.) The total must match the polygon's area for shapes wider than a few
+// pixels.
+TEST(Raster, RandomPolygonsMatchSupersampledCoverage) {
+  cv::RNG rng(12345);
+  int checked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = trial % 2 == 0 ? 4 : 8;
+    const double cx = rng.uniform(-4.0, 28.0), cy = rng.uniform(-4.0, 28.0);
+    const double rx = rng.uniform(0.8, 14.0), ry = rx * rng.uniform(0.15, 1.0), rot = rng.uniform(0.0, 6.3);
+    Pt v[8];
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * CV_PI * (i + rng.uniform(0.0, 0.4)) / n;
+      const double ex = rx * std::cos(t), ey = ry * std::sin(t);
+      v[i] = {cx + ex * std::cos(rot) - ey * std::sin(rot), cy + ex * std::sin(rot) + ey * std::cos(rot)};
+    }
+    cv::Mat img(24, 24, CV_8UC3, cv::Scalar(0, 0, 0));
+    Raster r(img);
+    r.fill_convex(v, n, {255, 255, 255});
+    double drawn = 0, exact = 0;
+    for (int y = 0; y < 24; ++y)
+      for (int x = 0; x < 24; ++x) {
+        const double want = supersampled(v, n, x, y), got = img.at<cv::Vec3b>(y, x)[0] / 255.0;
+        drawn += got, exact += want;
+        // Edges whose line passes through the pixel square (within half its diagonal of the centre).
+        int cutting = 0;
+        for (int i = 0; i < n; ++i) {
+          const Pt& p = v[i];
+          const Pt& q = v[(i + 1) % n];
+          const double len = std::hypot(q.x - p.x, q.y - p.y);
+          const double d = ((q.x - p.x) * (y + 0.5 - p.y) - (q.y - p.y) * (x + 0.5 - p.x)) / len;
+          cutting += std::abs(d) < 0.7072;
+        }
+        if (cutting > 1) continue;
+        ++checked;
+        ASSERT_NEAR(got, want, 0.03) << "trial " << trial << " pixel " << x << "," << y;
+      }
+    if (ry >= 3) {
+      EXPECT_NEAR(drawn, exact, 0.02 * exact + 0.5) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(checked, 50000);
+}
