@@ -1,7 +1,9 @@
 // nn-bench: in one process, Eigen's float GEMM at 1024^3, then the Nature CNN on 4x84x84 input:
 // forward (inference) at batch 1, 8, 64 and forward+backward+Adam at batch 256, each as GFLOP/s and
-// as a ratio to the GEMM figure of the same run (absolute times drift on a shared machine).
+// as a ratio to the GEMM (absolute times drift on a shared machine); --layers adds each layer.
 #include <algorithm>
+#include <memory>
+#include <random>
 #include <chrono>
 #include <cstdio>
 #include <vector>
@@ -20,16 +22,49 @@ using clock_type = std::chrono::steady_clock;
 namespace {
 
 template <class F>
+double seconds(F&& f) {
+  const auto a = clock_type::now();
+  f();
+  return std::chrono::duration<double>(clock_type::now() - a).count();
+}
+
+template <class F>
 double median_seconds(F&& f, int reps) {
   std::vector<double> t;
   f();  // warm-up: sizes buffers, faults pages
-  for (int i = 0; i < reps; ++i) {
-    const auto a = clock_type::now();
-    f();
-    t.push_back(std::chrono::duration<double>(clock_type::now() - a).count());
-  }
+  for (int i = 0; i < reps; ++i) t.push_back(seconds(f));
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
+}
+
+// The GEMM every figure is compared with, run right before each timed repetition of the figure: on
+// a shared machine the speed drifts by tens of percent within seconds, and a ratio of two timings
+// taken together drifts much less than either.
+struct GemmBaseline {
+  static constexpr int kN = 1024;
+  nn::Mat<float> a = nn::Mat<float>::Random(kN, kN), b = nn::Mat<float>::Random(kN, kN), c{kN, kN};
+  double flops() const { return 2.0 * kN * kN * kN; }
+  void run() { c.noalias() = a * b; }
+};
+
+struct Timing {
+  double seconds;  // median
+  double ratio;    // median over repetitions of (figure's GFLOP/s) / (adjacent GEMM's GFLOP/s)
+};
+
+template <class F>
+Timing timed_against_gemm(GemmBaseline& g, double flops, F&& f, int reps) {
+  std::vector<double> t, r;
+  f();
+  for (int i = 0; i < reps; ++i) {
+    const double tg = seconds([&] { g.run(); });
+    const double tf = seconds(f);
+    t.push_back(tf);
+    r.push_back((flops / tf) / (g.flops() / tg));
+  }
+  std::sort(t.begin(), t.end());
+  std::sort(r.begin(), r.end());
+  return {t[t.size() / 2], r[r.size() / 2]};
 }
 
 // Multiply-adds x2 of one sample's forward pass, and of its backward (weight and input gradients;
@@ -55,42 +90,85 @@ Flops count_flops(const nn::Sequential<float>& net) {
   return f;
 }
 
+// Per layer of the Nature CNN at batch 256: forward and backward (the first layer without an input
+// gradient, as in training), each with its GFLOP/s, so a reader sees which layer misses the GEMM rate.
+void layer_breakdown(GemmBaseline& g, int reps) {
+  const int batch = 256;
+  std::vector<std::unique_ptr<nn::Layer<float>>> layers;
+  nn::Shape s{4, 84, 84};
+  auto add = [&](std::unique_ptr<nn::Layer<float>> l) {
+    s = l->output_shape();
+    layers.push_back(std::move(l));
+  };
+  add(nn::make_conv2d<float>(s, 32, 8, 4));
+  add(nn::make_activation<float>(s, "relu"));
+  add(nn::make_conv2d<float>(s, 64, 4, 2));
+  add(nn::make_activation<float>(s, "relu"));
+  add(nn::make_conv2d<float>(s, 64, 3, 1));
+  add(nn::make_activation<float>(s, "relu"));
+  add(nn::make_linear<float>(s, 512));
+  std::mt19937_64 rng(1);
+  nn::Shape in{4, 84, 84};
+  double total = 0;
+  fmt::print("  per layer, batch {} (forward | backward):\n", batch);
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    nn::Layer<float>& l = *layers[i];
+    std::vector<float> params(l.num_params()), grads(l.num_params());
+    l.bind(params.data(), grads.data());
+    l.init(nn::InitKind::kOrthogonal, 1.4142, rng);
+    const nn::Shape out = l.output_shape();
+    const nn::Mat<float> x = nn::Mat<float>::Random(batch, in.size());
+    nn::Mat<float> y(batch, out.size()), dx(batch, in.size());
+    const nn::Mat<float> dy = nn::Mat<float>::Random(batch, out.size());
+    const double macs = l.num_params() > 0 ? static_cast<double>(l.num_params() - out.c) * out.h * out.w * batch : 0;
+    const Timing tf = timed_against_gemm(g, 2 * macs, [&] { l.forward(x, y); }, reps);
+    const Timing tb = timed_against_gemm(g, 2 * macs * (i == 0 ? 1 : 2), [&] { l.backward(x, y, dy, i == 0 ? nullptr : &dx); }, reps);
+    total += tf.seconds + tb.seconds;
+    if (macs > 0)
+      fmt::print("    {:28s} {:7.2f} ms {:4.0f}% | {:7.2f} ms {:4.0f}% of GEMM\n", l.name(), 1e3 * tf.seconds,
+                 100 * tf.ratio, 1e3 * tb.seconds, 100 * tb.ratio);
+    else
+      fmt::print("    {:28s} {:7.2f} ms      | {:7.2f} ms\n", l.name(), 1e3 * tf.seconds, 1e3 * tb.seconds);
+    in = out;
+  }
+  fmt::print("    sum of layers {:7.1f} ms\n", 1e3 * total);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"nn-bench: Eigen GEMM against the Nature CNN, in one process"};
   int threads = 1, reps = 5;
+  bool layers = false;
   app.add_option("--threads", threads, "Eigen threads (OpenMP)")->check(CLI::Range(1, 64));
   app.add_option("--reps", reps, "timed repetitions per figure (median)")->check(CLI::PositiveNumber);
+  app.add_flag("--layers", layers, "also time each layer's forward and backward at batch 256");
   CLI11_PARSE(app, argc, argv);
   Eigen::setNbThreads(threads);
   omp_set_num_threads(threads);
 
-  const int n = 1024;
-  nn::Mat<float> a = nn::Mat<float>::Random(n, n), b = nn::Mat<float>::Random(n, n), c(n, n);
-  const double t_gemm = median_seconds([&] { c.noalias() = a * b; }, reps);
-  const double gemm = 2.0 * n * n * n / t_gemm / 1e9;
-  fmt::print("nn-bench: {} thread(s), Eigen {}.{}.{}\n", Eigen::nbThreads(), EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
-             EIGEN_MINOR_VERSION);
-  fmt::print("  GEMM 1024^3 float                 {:8.2f} ms  {:7.1f} GFLOP/s\n", 1e3 * t_gemm, gemm);
-
+  GemmBaseline g;
+  const double t_gemm = median_seconds([&] { g.run(); }, reps);
+  fmt::print("nn-bench: {} thread(s), Eigen {}.{}.{}; each figure's ratio is to a GEMM run just before it\n",
+             Eigen::nbThreads(), EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
+  fmt::print("  GEMM 1024^3 float                 {:8.2f} ms  {:7.1f} GFLOP/s\n", 1e3 * t_gemm, g.flops() / t_gemm / 1e9);
   auto net = nn::nature_cnn<float>(nn::Shape{4, 84, 84}, 512);
   net.init(nn::InitKind::kOrthogonal, 1.4142, 1.4142, 1);
   const Flops f = count_flops(net);
   net.set_training(false);
   for (int batch : {1, 8, 64}) {
     const nn::Mat<float> x = nn::Mat<float>::Random(batch, 4 * 84 * 84).cwiseAbs();
-    const double t = median_seconds([&] { net.forward(x); }, reps * 4);
-    const double gf = f.fwd * batch / t / 1e9;
-    fmt::print("  Nature CNN forward, batch {:3d}     {:8.2f} ms  {:7.1f} GFLOP/s  ({:4.0f}% of GEMM)\n", batch, 1e3 * t,
-               gf, 100 * gf / gemm);
+    const Timing t = timed_against_gemm(g, f.fwd * batch, [&] { net.forward(x); }, reps * 4);
+    fmt::print("  Nature CNN forward, batch {:3d}     {:8.2f} ms  {:7.1f} GFLOP/s  ({:4.0f}% of GEMM)\n", batch,
+               1e3 * t.seconds, f.fwd * batch / t.seconds / 1e9, 100 * t.ratio);
   }
   net.set_training(true);
   const int batch = 256;
   const nn::Mat<float> x = nn::Mat<float>::Random(batch, 4 * 84 * 84).cwiseAbs();
   const nn::Mat<float> dy = nn::Mat<float>::Random(batch, 512);
   optim::Adam adam(net.params().size(), optim::adam_preset("adam_ppo"));
-  const double t = median_seconds(
+  const Timing t = timed_against_gemm(
+      g, (f.fwd + f.bwd) * batch,
       [&] {
         net.zero_grad();
         net.forward(x);
@@ -98,8 +176,8 @@ int main(int argc, char** argv) {
         adam.step(net.params(), net.grads());
       },
       reps);
-  const double gf = (f.fwd + f.bwd) * batch / t / 1e9;
-  fmt::print("  Nature CNN fwd+bwd+Adam, batch 256 {:7.1f} ms  {:7.1f} GFLOP/s  ({:4.0f}% of GEMM)\n", 1e3 * t, gf,
-             100 * gf / gemm);
+  fmt::print("  Nature CNN fwd+bwd+Adam, batch 256 {:7.1f} ms  {:7.1f} GFLOP/s  ({:4.0f}% of GEMM)\n", 1e3 * t.seconds,
+             (f.fwd + f.bwd) * batch / t.seconds / 1e9, 100 * t.ratio);
+  if (layers) layer_breakdown(g, reps);
   return 0;
 }
