@@ -264,8 +264,9 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
   int failed = 0, finished_now = 0;
   const auto t0 = Clock::now();
   auto last_progress = t0;
-  long steps_at_start = 0, total_steps = long(spec.runs.size()) * spec.budget;
-  for (const auto& st : states) steps_at_start += finished(st.status) ? spec.budget : st.step;
+  const long total_steps = long(spec.runs.size()) * spec.budget;
+  long steps_last = 0, steps_done_here = 0;  // steps seen at the last report; progress made by this command
+  for (const auto& st : states) steps_last += finished(st.status) ? spec.budget : st.step;
 
   auto start = [&](const StudyRun* run) {
     const std::string dir = run_dir(spec, *run);
@@ -349,8 +350,12 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
       last_progress = now;
       long steps = 0;
       for (const auto& st : scan_runs(spec)) steps += finished(st.status) ? spec.budget : st.step;
+      // A resumed run first rolls back to its checkpoint, so the step total can drop: count only
+      // forward progress between reports.
+      steps_done_here += std::max(0L, steps - steps_last);
+      steps_last = steps;
       const double el = std::chrono::duration<double>(now - t0).count();
-      const double rate = (steps - steps_at_start) / std::max(1e-9, el);
+      const double rate = steps_done_here / std::max(1e-9, el);
       log << fmt::format("study: {}/{} runs finished, {} running, {} failed; {:.0f} agent steps/s; {:.1f}% of steps; "
                          "ETA {}\n",
                          done_before + finished_now, spec.runs.size(), children.size(), failed, rate,
