@@ -76,7 +76,7 @@ const std::vector<Binding>& bindings() {
       KERB_I(seed, "run seed: network init, sampling, training tracks seed+i+k*num_envs"),
       KERB_I(total_steps, "agent steps to train, over all envs"),
       KERB_I(num_envs, "parallel envs"),
-      KERB_I(threads, "threads for envs and for Eigen"),
+      KERB_I(threads, "threads: envs step in parallel, and from 2 each minibatch is split in two halves computed side by side"),
       KERB_I(frame_skip, "carracing: frames per agent step"),
       KERB_I(frame_stack, "carracing: stacked 84x84 frames"),
       KERB_I(zoom_frames, "carracing: no-op frames skipped at reset"),

@@ -13,7 +13,22 @@ double policy_log_prob(const ActorCritic& model, const float* row, const float* 
   return gaussian_log_prob(action, row, m.log_std().data(), model.action_dim());
 }
 
-LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cfg, bool grads) {
+Minibatch slice(const Minibatch& mb, int first, int count, std::size_t obs_bytes, int action_width) {
+  Minibatch s = mb;
+  s.size = count;
+  s.obs = mb.obs + static_cast<std::size_t>(first) * obs_bytes;
+  s.actions = mb.actions + static_cast<std::size_t>(first) * action_width;
+  s.old_logp += first, s.advantages += first, s.returns += first, s.old_values += first;
+  return s;
+}
+
+LossStats& operator+=(LossStats& a, const LossStats& b) {
+  a.loss += b.loss, a.policy_loss += b.policy_loss, a.value_loss += b.value_loss, a.entropy += b.entropy;
+  a.approx_kl += b.approx_kl, a.clip_frac += b.clip_frac;
+  return a;
+}
+
+LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cfg, bool grads, int total) {
   const int B = mb.size, A = model.action_dim();
   model.load_obs(mb.obs, B);
   model.forward(true);
@@ -24,7 +39,7 @@ LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cf
   const float* log_std = model.discrete() ? nullptr : model.log_std().data();
   const int aw = model.discrete() ? 1 : A;
   LossStats s;
-  const double inv_b = 1.0 / B;
+  const double inv_b = 1.0 / std::max(B, total);
   for (int b = 0; b < B; ++b) {
     const float* row = pi.row(b).data();
     const float* act = mb.actions + static_cast<std::size_t>(b) * aw;
@@ -74,7 +89,9 @@ LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cf
     if (!model.discrete()) {
       auto g = model.log_std_grad();
       // Entropy of a diagonal Gaussian: dH/d log s_j = 1 for every sample.
-      for (int j = 0; j < A; ++j) g[j] += static_cast<float>(dlog_std[j] - cfg.entropy_coef);
+      // (Written so a whole minibatch gets exactly the bonus it always got.)
+      const double share = total > B ? B * inv_b : 1.0;
+      for (int j = 0; j < A; ++j) g[j] += static_cast<float>(dlog_std[j] - cfg.entropy_coef * share);
     }
   }
   return s;

@@ -30,7 +30,14 @@ struct LossConfig {
 };
 
 // Forward (training mode), the loss, and (when grads) the gradient accumulated into model.grads().
-LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cfg, bool grads);
+// With total > mb.size, mb is one part of a minibatch of `total` samples: means are taken over
+// `total`, so the parts' losses, statistics and gradients sum to the whole minibatch's.
+LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cfg, bool grads, int total = 0);
+
+// Samples [first, first + count) of a minibatch.
+Minibatch slice(const Minibatch& mb, int first, int count, std::size_t obs_bytes, int action_width);
+
+LossStats& operator+=(LossStats& a, const LossStats& b);
 
 // log p(u) of the current policy output row b (Gaussian without the tanh correction, or categorical).
 double policy_log_prob(const ActorCritic& model, const float* policy_row, const float* action);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -92,6 +93,7 @@ struct Trainer::Impl {
   std::unique_ptr<env::VectorEnv> envs;
   env::EnvSpec spec;
   std::unique_ptr<ActorCritic> model;
+  std::unique_ptr<ActorCritic> replica;  // the second half of each minibatch, when threads >= 2
   std::unique_ptr<optim::Adam> opt;
   optim::Schedule sched;
   std::mt19937_64 rng;
@@ -129,6 +131,10 @@ struct Trainer::Impl {
     spec = envs->spec();
     if (cfg.env == "carracing" && spec.discrete() == cfg.continuous) throw std::logic_error("spec mismatch");
     model = std::make_unique<ActorCritic>(spec, cfg);
+    if (cfg.threads >= 2) {
+      replica = std::make_unique<ActorCritic>(spec, cfg);
+      omp_set_max_active_levels(1);  // inside a half, layers and GEMMs run on their own thread
+    }
     opt = std::make_unique<optim::Adam>(model->params().size(), adam_config(cfg));
     aw = spec.discrete() ? 1 : spec.action_dim;
     ob = spec.obs_bytes();
@@ -270,6 +276,37 @@ struct Trainer::Impl {
     std::string nonfinite_what;
   };
 
+  // The loss and gradient of one minibatch. With two or more threads the minibatch is split in two
+  // halves computed side by side, one by the model and one by a replica holding a copy of its
+  // parameters, each on one thread (data parallel: the GEMMs of a 128-sample half are too small to
+  // gain from two threads each). The halves' gradients are summed in a fixed order, so a run is
+  // deterministic for a given thread count.
+  LossStats minibatch_loss(const Minibatch& batch, const LossConfig& lc) {
+    model->zero_grad();
+    if (!replica || batch.size < 2) return ppo_loss(*model, batch, lc, true);
+    const auto p = model->params();
+    std::copy(p.begin(), p.end(), replica->params().begin());
+    replica->zero_grad();
+    const int h = batch.size / 2;
+    const Minibatch first = slice(batch, 0, h, ob, aw), second = slice(batch, h, batch.size - h, ob, aw);
+    LossStats parts[2];
+    std::exception_ptr error[2];
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+    for (int t = 0; t < 2; ++t) {
+      try {
+        parts[t] = ppo_loss(t == 0 ? *model : *replica, t == 0 ? first : second, lc, true, batch.size);
+      } catch (...) {
+        error[t] = std::current_exception();
+      }
+    }
+    for (const auto& e : error)
+      if (e) std::rethrow_exception(e);
+    auto g = model->grads();
+    const auto g2 = replica->grads();
+    for (std::size_t i = 0; i < g.size(); ++i) g[i] += g2[i];
+    return parts[0] += parts[1];
+  }
+
   UpdateStats learn() {
     std::vector<float> last_v(N);
     model->load_obs(envs->obs(), N);
@@ -310,9 +347,8 @@ struct Trainer::Impl {
           const double sd = std::sqrt(var / (mb - 1));
           for (float& a : madv) a = static_cast<float>((a - mean) / (sd + 1e-8));
         }
-        model->zero_grad();
         const Minibatch batch{mb, mobs.data(), mact.data(), mlogp.data(), madv.data(), mret.data(), mval.data()};
-        const LossStats ls = ppo_loss(*model, batch, lc, true);
+        const LossStats ls = minibatch_loss(batch, lc);
         const double gn = cfg.max_grad_norm > 0 ? optim::clip_grad_norm(model->grads(), cfg.max_grad_norm)
                                                 : optim::global_norm(model->grads());
         if (!std::isfinite(ls.loss) || !std::isfinite(gn)) {

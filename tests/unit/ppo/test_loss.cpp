@@ -107,3 +107,32 @@ TEST(PpoLoss, WholeLossGradientMatchesFiniteDifferences) {
     EXPECT_LT(worst, 3e-2) << "shared " << shared;  // float forward, h = 1e-2: O(h^2) + rounding
   }
 }
+
+// The data-parallel path: a minibatch split in parts, each part's loss taken over the whole
+// minibatch's size, gives the whole minibatch's loss, statistics and gradient once the parts are
+// summed (up to the float rounding of the forward pass at another batch size), with the entropy
+// bonus on the log std counted once.
+TEST(PpoLoss, PartsOfAMinibatchSumToTheWhole) {
+  kerb::env::Pendulum p;
+  PpoConfig cfg = small_cfg(false);
+  ActorCritic m(p.spec(), cfg);
+  Batch b = make_batch(m, 13, 0.1, 4);
+  const LossConfig lc{0.2, 0.5, 0.01, true};
+  m.zero_grad();
+  const LossStats whole = ppo_loss(m, b.mb(13), lc, true);
+  const std::vector<float> g_whole(m.grads().begin(), m.grads().end());
+  m.zero_grad();
+  const Minibatch all = b.mb(13);
+  LossStats sum = ppo_loss(m, slice(all, 0, 6, 3 * sizeof(float), 1), lc, true, 13);
+  sum += ppo_loss(m, slice(all, 6, 7, 3 * sizeof(float), 1), lc, true, 13);
+  EXPECT_NEAR(sum.loss, whole.loss, 1e-6);
+  EXPECT_NEAR(sum.policy_loss, whole.policy_loss, 1e-6);
+  EXPECT_NEAR(sum.value_loss, whole.value_loss, 1e-6);
+  EXPECT_NEAR(sum.entropy, whole.entropy, 1e-6);
+  EXPECT_NEAR(sum.approx_kl, whole.approx_kl, 1e-6);
+  EXPECT_NEAR(sum.clip_frac, whole.clip_frac, 1e-6);
+  double scale = 0;
+  for (float g : g_whole) scale = std::max(scale, double(std::abs(g)));
+  ASSERT_GT(scale, 1e-3);
+  for (std::size_t i = 0; i < g_whole.size(); ++i) ASSERT_NEAR(m.grads()[i], g_whole[i], 1e-5 * scale) << "parameter " << i;
+}
