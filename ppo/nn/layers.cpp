@@ -156,10 +156,36 @@ class Conv2d final : public Layer<T> {
     col_.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, cols);  // no-op once sized
     out_.resize(o_, cols);
     dcol_.resize(col_.rows(), cols);
+    phases_.resize(static_cast<std::size_t>(m) * in_.c * in_.h * s_ * ((in_.w + s_ - 1) / s_));
   }
-  // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col_.
+  // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col_. When the kernel is a
+  // multiple of the stride (8/4 and 4/2 in the Nature CNN), each input row is first split into its
+  // stride phases (x mod s), so every column row is copied from a contiguous run instead of read
+  // at the stride: the same values, a few percent faster end to end (A/B, 2-thread CarRacing run).
   void im2col(const T* img, int j) {
     const std::size_t off = static_cast<std::size_t>(j) * ho_ * wo_;
+    if (s_ > 1 && k_ % s_ == 0) {
+      const int wp = (in_.w + s_ - 1) / s_;
+      T* ph = phases_.data() + static_cast<std::size_t>(j) * in_.c * in_.h * s_ * wp;
+      for (int c = 0; c < in_.c; ++c)
+        for (int y = 0; y < in_.h; ++y) {
+          const T* src = img + (static_cast<std::size_t>(c) * in_.h + y) * in_.w;
+          T* dst = ph + (static_cast<std::size_t>(c) * in_.h + y) * s_ * wp;
+          for (int r = 0; r < s_; ++r)
+            for (int b = 0, x = r; x < in_.w; ++b, x += s_) dst[r * wp + b] = src[x];
+        }
+      for (int c = 0; c < in_.c; ++c)
+        for (int ky = 0; ky < k_; ++ky)
+          for (int kx = 0; kx < k_; ++kx) {
+            T* dst = col_.row((c * k_ + ky) * k_ + kx).data() + off;
+            const int q = kx / s_, r = kx % s_;
+            for (int oy = 0; oy < ho_; ++oy) {
+              const T* src = ph + ((static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * s_ + r) * wp + q;
+              std::copy(src, src + wo_, dst + oy * wo_);
+            }
+          }
+      return;
+    }
     for (int c = 0; c < in_.c; ++c)
       for (int ky = 0; ky < k_; ++ky)
         for (int kx = 0; kx < k_; ++kx) {
@@ -189,6 +215,7 @@ class Conv2d final : public Layer<T> {
   T* p_ = nullptr;
   T* g_ = nullptr;
   Mat<T> col_, out_, dcol_;
+  std::vector<T> phases_;  // each input row split by x mod stride
 };
 
 template <class T>
