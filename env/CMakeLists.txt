@@ -17,7 +17,7 @@ add_library(kerb_env
 )
 target_include_directories(kerb_env PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_env
-  PUBLIC box2d::box2d opencv_core Threads::Threads
+  PUBLIC box2d::box2d opencv_core Threads::Threads OpenMP::OpenMP_CXX
   PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json)
 # numpy does not fuse multiply-add; neither may we, or tracks stop matching Gymnasium's.
 set_source_files_properties(numpy_rng.cpp track.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -1,6 +1,7 @@
 #include "env/vector_env.h"
 
 #include <cstring>
+#include <exception>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -19,64 +20,25 @@ VectorEnv::VectorEnv(int num_envs, const Factory& make, int threads) : n_(num_en
   episodes_.assign(n_, 0);
   since_reset_.resize(n_);
   action_width_ = s.discrete() ? 1 : static_cast<std::size_t>(s.action_dim);
-  for (int t = 1; t < threads_; ++t) pool_.emplace_back([this, t] { worker(t); });
 }
 
-VectorEnv::~VectorEnv() {
-  {
-    std::lock_guard<std::mutex> lk(mu_);
-    stop_ = true;
-  }
-  start_cv_.notify_all();
-  for (auto& th : pool_) th.join();
-}
+VectorEnv::~VectorEnv() = default;
 
-// Env i always runs on thread i % threads_; the calling thread is thread 0.
-void VectorEnv::worker(int t) {
-  long seen = 0;
-  while (true) {
-    const std::function<void(int)>* job;
-    {
-      std::unique_lock<std::mutex> lk(mu_);
-      start_cv_.wait(lk, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      job = job_;
-    }
-    try {
-      for (int i = t; i < n_; i += threads_) (*job)(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lk(mu_);
-      if (!error_) error_ = std::current_exception();
-    }
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      if (--pending_ == 0) done_cv_.notify_one();
-    }
-  }
-}
-
+// On OpenMP's threads, the same ones Eigen's GEMMs use: a separate pool would compete for the cores
+// with OpenMP workers still spinning after the policy's forward pass (measured: with its own pool a
+// 2-thread run stepped its envs no faster than a 1-thread one). Env i runs on thread i % threads_.
 void VectorEnv::run(const std::function<void(int)>& job) {
-  if (threads_ > 1) {
-    std::lock_guard<std::mutex> lk(mu_);
-    job_ = &job;
-    pending_ = threads_ - 1;
-    error_ = nullptr;
-    ++generation_;
+  errors_.assign(n_, nullptr);  // no allocation after the first run
+#pragma omp parallel for num_threads(threads_) schedule(static, 1) if (threads_ > 1)
+  for (int i = 0; i < n_; ++i) {
+    try {
+      job(i);
+    } catch (...) {
+      errors_[i] = std::current_exception();
+    }
   }
-  start_cv_.notify_all();
-  std::exception_ptr mine;
-  try {
-    for (int i = 0; i < n_; i += threads_) job(i);
-  } catch (...) {
-    mine = std::current_exception();
-  }
-  if (threads_ > 1) {
-    std::unique_lock<std::mutex> lk(mu_);
-    done_cv_.wait(lk, [&] { return pending_ == 0; });
-    if (!mine) mine = error_;
-  }
-  if (mine) std::rethrow_exception(mine);
+  for (const auto& e : errors_)
+    if (e) std::rethrow_exception(e);
 }
 
 void VectorEnv::reset(std::uint64_t seed) {

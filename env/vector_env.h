@@ -1,5 +1,5 @@
 #pragma once
-// N envs stepped together on a persistent thread pool (no thread is made per step), writing into
+// N envs stepped together on OpenMP's persistent threads (no thread is made per step), writing into
 // pre-allocated batch buffers. Auto-reset: when env i ends, its final observation and episode
 // statistics are kept (bootstrapping on truncation needs the final observation) and obs row i is
 // already the first observation of the next episode. Episode k of env i is seeded
@@ -9,12 +9,10 @@
 // Resuming: save_state() records each env's episode counter and the actions it took since its last
 // reset; load_state() resets each env with that episode's seed and replays the actions. Envs are
 // deterministic, so this rebuilds their exact state (physics included) without serialising it.
-#include <condition_variable>
+#include <exception>
 #include <functional>
 #include <iosfwd>
 #include <memory>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 #include "env/env.h"
@@ -47,7 +45,6 @@ class VectorEnv {
 
  private:
   void run(const std::function<void(int)>& job);
-  void worker(int t);
 
   int n_, threads_;
   std::vector<std::unique_ptr<Env>> envs_;
@@ -58,15 +55,7 @@ class VectorEnv {
   std::vector<std::vector<float>> since_reset_;    // actions per env since its last reset
   const float* actions_ = nullptr;
   std::size_t action_width_ = 0;
-
-  std::vector<std::thread> pool_;
-  std::mutex mu_;
-  std::condition_variable start_cv_, done_cv_;
-  const std::function<void(int)>* job_ = nullptr;
-  long generation_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
-  std::exception_ptr error_;
+  std::vector<std::exception_ptr> errors_;  // per env, from the last run()
 };
 
 }  // namespace kerb::env
