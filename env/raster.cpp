@@ -143,7 +143,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
         const double xs = e.p.x + (yc - e.p.y) * e.dxdy;
         const double kf = std::floor(xs - 0.5);
         if (e.a > 0) {  // inside: xc > xs
-          const int lim = kf < -kBig ? -kBig : (kf > kBig ? kBig : static_cast<int>(kf) + 1);
+          const int lim = clampi(kf) + 1;
           lo_any = std::max(lo_any, lim);
           lo_full = std::max(lo_full, lim);
         } else {  // inside: xc <= xs

@@ -53,18 +53,18 @@ class Raster {
 struct PixelCoverage {
   PixelCoverage() = default;
   PixelCoverage(double lo, double hi)
-      : lo(lo), w(0.5 * (lo + hi)), axis(lo < 1e-6), inv_hi(1 / hi), inv_2lohi(axis ? 0.0 : 1 / (2 * lo * hi)) {}
+      : lo(lo), hi(hi), w(0.5 * (lo + hi)), axis(lo < 1e-6), inv_hi(1 / hi), inv_2lohi(axis ? 0.0 : 1 / (2 * lo * hi)) {}
   double operator()(double d) const {
     const double t = d + w;
     if (t <= 0) return 0;
     if (t >= 2 * w) return 1;
     if (axis) return d + 0.5 < 0 ? 0 : (d + 0.5 > 1 ? 1 : d + 0.5);
     if (t < lo) return t * t * inv_2lohi;
-    if (t < 2 * w - lo) return (t - 0.5 * lo) * inv_hi;  // 2w - lo = hi
+    if (t < hi) return (t - 0.5 * lo) * inv_hi;
     const double u = 2 * w - t;
     return 1 - u * u * inv_2lohi;
   }
-  double lo = 0, w = 0.5;  // w: half the pixel's extent along the normal
+  double lo = 0, hi = 1, w = 0.5;  // w: half the pixel's extent along the normal
   bool axis = true;
   double inv_hi = 1, inv_2lohi = 0;
 };

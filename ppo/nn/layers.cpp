@@ -156,15 +156,16 @@ class Conv2d final : public Layer<T> {
     col_.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, cols);  // no-op once sized
     out_.resize(o_, cols);
     dcol_.resize(col_.rows(), cols);
-    phases_.resize(static_cast<std::size_t>(m) * in_.c * in_.h * s_ * ((in_.w + s_ - 1) / s_));
+    if (phased()) phases_.resize(static_cast<std::size_t>(m) * in_.c * in_.h * s_ * ((in_.w + s_ - 1) / s_));
   }
+  bool phased() const { return s_ > 1 && k_ % s_ == 0; }
   // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col_. When the kernel is a
   // multiple of the stride (8/4 and 4/2 in the Nature CNN), each input row is first split into its
   // stride phases (x mod s), so every column row is copied from a contiguous run instead of read
   // at the stride: the same values, a few percent faster end to end (A/B, 2-thread CarRacing run).
   void im2col(const T* img, int j) {
     const std::size_t off = static_cast<std::size_t>(j) * ho_ * wo_;
-    if (s_ > 1 && k_ % s_ == 0) {
+    if (phased()) {
       const int wp = (in_.w + s_ - 1) / s_;
       T* ph = phases_.data() + static_cast<std::size_t>(j) * in_.c * in_.h * s_ * wp;
       for (int c = 0; c < in_.c; ++c)
