@@ -88,10 +88,23 @@ template <class T>
 class Conv2d final : public Layer<T> {
  public:
   static constexpr int kChunk = 16;
-  Conv2d(Shape in, int out, int k, int s) : in_(in), o_(out), k_(k), s_(s) {
+  static constexpr double kMaxShiftWaste = 0.25;
+  Conv2d(Shape in, int out, int k, int s, ConvAlgorithm algo) : in_(in), o_(out), k_(k), s_(s) {
     ho_ = (in.h - k) / s + 1;
     wo_ = (in.w - k) / s + 1;
     if (ho_ <= 0 || wo_ <= 0) throw std::invalid_argument("conv2d: kernel larger than its input");
+    q_ = k_ / s_;
+    hp_ = ho_ + q_ - 1;
+    wp_ = wo_ + q_ - 1;
+    const bool can_shift = k_ % s_ == 0;
+    if (algo == ConvAlgorithm::kShifted && !can_shift)
+      throw std::invalid_argument("conv2d: the shifted algorithm needs a stride that divides the kernel");
+    // Auto: shifted where it wastes little. Its GEMMs also compute the q-1 block columns and rows
+    // past the output's edge, then discard them. Measured with `nn-bench --layers` (both ways in one
+    // process): 9% waste (8x8/4 on 84x84) and 19% (4x4/2 on 20x20) are 20-30% faster than im2col;
+    // 40% (3x3/1 on 9x9) is slower.
+    const double waste = 1.0 - static_cast<double>(ho_) * wo_ / (static_cast<double>(hp_) * wp_);
+    shifted_ = algo == ConvAlgorithm::kShifted || (algo == ConvAlgorithm::kAuto && can_shift && waste <= kMaxShiftWaste);
   }
   std::string name() const override {
     return "conv2d(" + std::to_string(in_.c) + "->" + std::to_string(o_) + ", " + std::to_string(k_) + "x" +
@@ -110,6 +123,7 @@ class Conv2d final : public Layer<T> {
     }
   }
   void forward(const Mat<T>& x, Mat<T>& y) override {
+    if (shifted_) return forward_shifted(x, y);
     const RowMap<T> w(p_, o_, in_.c * k_ * k_);
     const VecMap<T> b(p_ + wsize(), o_);
     const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
@@ -127,6 +141,7 @@ class Conv2d final : public Layer<T> {
     }
   }
   void backward(const Mat<T>& x, const Mat<T>&, const Mat<T>& dy, Mat<T>* dx) override {
+    if (shifted_) return backward_shifted(x, dy, dx);
     const RowMap<T> w(p_, o_, in_.c * k_ * k_);
     RowMap<T> gw(g_, o_, in_.c * k_ * k_);
     VecMap<T> gb(g_ + wsize(), o_);
@@ -156,37 +171,10 @@ class Conv2d final : public Layer<T> {
     col_.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, cols);  // no-op once sized
     out_.resize(o_, cols);
     dcol_.resize(col_.rows(), cols);
-    if (phased()) phases_.resize(static_cast<std::size_t>(m) * in_.c * in_.h * s_ * ((in_.w + s_ - 1) / s_));
   }
-  bool phased() const { return s_ > 1 && k_ % s_ == 0; }
-  // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col_. When the kernel is a
-  // multiple of the stride (8/4 and 4/2 in the Nature CNN), each input row is first split into its
-  // stride phases (x mod s), so every column row is copied from a contiguous run instead of read
-  // at the stride: the same values, a few percent faster end to end (A/B, 2-thread CarRacing run).
+  // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col_.
   void im2col(const T* img, int j) {
     const std::size_t off = static_cast<std::size_t>(j) * ho_ * wo_;
-    if (phased()) {
-      const int wp = (in_.w + s_ - 1) / s_;
-      T* ph = phases_.data() + static_cast<std::size_t>(j) * in_.c * in_.h * s_ * wp;
-      for (int c = 0; c < in_.c; ++c)
-        for (int y = 0; y < in_.h; ++y) {
-          const T* src = img + (static_cast<std::size_t>(c) * in_.h + y) * in_.w;
-          T* dst = ph + (static_cast<std::size_t>(c) * in_.h + y) * s_ * wp;
-          for (int r = 0; r < s_; ++r)
-            for (int b = 0, x = r; x < in_.w; ++b, x += s_) dst[r * wp + b] = src[x];
-        }
-      for (int c = 0; c < in_.c; ++c)
-        for (int ky = 0; ky < k_; ++ky)
-          for (int kx = 0; kx < k_; ++kx) {
-            T* dst = col_.row((c * k_ + ky) * k_ + kx).data() + off;
-            const int q = kx / s_, r = kx % s_;
-            for (int oy = 0; oy < ho_; ++oy) {
-              const T* src = ph + ((static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * s_ + r) * wp + q;
-              std::copy(src, src + wo_, dst + oy * wo_);
-            }
-          }
-      return;
-    }
     for (int c = 0; c < in_.c; ++c)
       for (int ky = 0; ky < k_; ++ky)
         for (int kx = 0; kx < k_; ++kx) {
@@ -211,12 +199,124 @@ class Conv2d final : public Layer<T> {
         }
   }
 
+  // The shifted path (kernel k a multiple of stride s, q = k/s). Space-to-depth by s turns the
+  // k x k / s convolution into a q x q / 1 one over C*s*s channels on the hp x wp grid of s x s
+  // blocks. A q x q / 1 convolution is a sum of q*q GEMMs, one per kernel offset (a, b), and when
+  // the outputs are laid out on the block grid's own pitch (sample j at column j*hp*wp, output
+  // (oy, ox) at oy*wp + ox), offset (a, b) is the column shift a*wp + b: every GEMM reads the
+  // space-to-depth buffer in place, and no im2col matrix is built (it was ~40% of conv1's time).
+  // Columns with ox >= wo or oy >= ho are computed and discarded; in backward their dy is zero.
+  Eigen::Index grid() const { return static_cast<Eigen::Index>(hp_) * wp_; }
+  Eigen::Index shift(int ab) const { return static_cast<Eigen::Index>(ab / q_) * wp_ + ab % q_; }
+  int depth_channel(int c, int dy, int dx) const { return (c * s_ + dy) * s_ + dx; }
+  void prepare_shifted(int m) {
+    const Eigen::Index cols = (m - 1) * grid() + static_cast<Eigen::Index>(ho_) * wp_;
+    // q-1 columns past the last sample: the shifted reads of its discarded columns reach them.
+    xs_.resize(static_cast<Eigen::Index>(in_.c) * s_ * s_, m * grid() + q_ - 1);
+    xs_.rightCols(q_ - 1).setZero();
+    out_.resize(o_, cols);
+  }
+  // Weight (o, c, a*s+dy, b*s+dx) -> wq_ block ab = a*q+b, row o, column depth_channel(c, dy, dx).
+  template <class F>
+  void for_each_weight(F&& f) const {
+    for (int oo = 0; oo < o_; ++oo)
+      for (int c = 0; c < in_.c; ++c)
+        for (int ky = 0; ky < k_; ++ky)
+          for (int kx = 0; kx < k_; ++kx) {
+            const int ab = (ky / s_) * q_ + kx / s_;
+            f((static_cast<std::size_t>(oo * in_.c + c) * k_ + ky) * k_ + kx, ab * o_ + oo,
+              depth_channel(c, ky % s_, kx % s_));
+          }
+  }
+  void space_to_depth(const T* img, int j) {
+    const Eigen::Index base = j * grid();
+    for (int c = 0; c < in_.c; ++c)
+      for (int by = 0; by < hp_; ++by)
+        for (int dy = 0; dy < s_; ++dy) {
+          const T* src = img + (static_cast<std::size_t>(c) * in_.h + by * s_ + dy) * in_.w;
+          for (int dx = 0; dx < s_; ++dx) {
+            T* dst = xs_.row(depth_channel(c, dy, dx)).data() + base + static_cast<Eigen::Index>(by) * wp_;
+            for (int bx = 0; bx < wp_; ++bx) dst[bx] = src[bx * s_ + dx];
+          }
+        }
+  }
+  void depth_to_space(T* img, int j) const {
+    const Eigen::Index base = j * grid();
+    std::fill(img, img + in_.size(), T(0));  // pixels past the block grid get no gradient
+    for (int c = 0; c < in_.c; ++c)
+      for (int by = 0; by < hp_; ++by)
+        for (int dy = 0; dy < s_; ++dy) {
+          T* dst = img + (static_cast<std::size_t>(c) * in_.h + by * s_ + dy) * in_.w;
+          for (int dx = 0; dx < s_; ++dx) {
+            const T* src = dxs_.row(depth_channel(c, dy, dx)).data() + base + static_cast<Eigen::Index>(by) * wp_;
+            for (int bx = 0; bx < wp_; ++bx) dst[bx * s_ + dx] = src[bx];
+          }
+        }
+  }
+  void forward_shifted(const Mat<T>& x, Mat<T>& y) {
+    const VecMap<T> b(p_ + wsize(), o_);
+    wq_.resize(static_cast<Eigen::Index>(q_) * q_ * o_, static_cast<Eigen::Index>(in_.c) * s_ * s_);
+    for_each_weight([&](std::size_t w, Eigen::Index r, int c) { wq_(r, c) = p_[w]; });
+    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
+      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
+      prepare_shifted(m);
+#pragma omp parallel for schedule(static) if (m > 1)
+      for (int j = 0; j < m; ++j) space_to_depth(x.row(n0 + j).data(), j);
+      const Eigen::Index cols = out_.cols();
+      out_.noalias() = wq_.topRows(o_) * xs_.leftCols(cols);
+      for (int ab = 1; ab < q_ * q_; ++ab) out_.noalias() += wq_.middleRows(ab * o_, o_) * xs_.middleCols(shift(ab), cols);
+      for (int j = 0; j < m; ++j)
+        for (int oo = 0; oo < o_; ++oo) {
+          T* dst = y.row(n0 + j).data() + static_cast<std::size_t>(oo) * ho_ * wo_;
+          for (int oy = 0; oy < ho_; ++oy) {
+            const T* src = out_.row(oo).data() + j * grid() + static_cast<Eigen::Index>(oy) * wp_;
+            for (int ox = 0; ox < wo_; ++ox) dst[oy * wo_ + ox] = src[ox] + b[oo];
+          }
+        }
+    }
+  }
+  void backward_shifted(const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx) {
+    VecMap<T> gb(g_ + wsize(), o_);
+    wq_.resize(static_cast<Eigen::Index>(q_) * q_ * o_, static_cast<Eigen::Index>(in_.c) * s_ * s_);
+    for_each_weight([&](std::size_t w, Eigen::Index r, int c) { wq_(r, c) = p_[w]; });
+    gq_.setZero(wq_.rows(), wq_.cols());
+    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
+      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
+      prepare_shifted(m);
+      const Eigen::Index cols = out_.cols();
+#pragma omp parallel for schedule(static) if (m > 1)
+      for (int j = 0; j < m; ++j) {
+        space_to_depth(x.row(n0 + j).data(), j);
+        for (int oo = 0; oo < o_; ++oo) {
+          const T* src = dy.row(n0 + j).data() + static_cast<std::size_t>(oo) * ho_ * wo_;
+          T* dst = out_.row(oo).data() + j * grid();
+          const Eigen::Index len = std::min<Eigen::Index>(grid(), cols - j * grid());
+          std::fill(dst, dst + len, T(0));
+          for (int oy = 0; oy < ho_; ++oy) std::copy(src + oy * wo_, src + (oy + 1) * wo_, dst + oy * wp_);
+        }
+      }
+      for (int ab = 0; ab < q_ * q_; ++ab)
+        gq_.middleRows(ab * o_, o_).noalias() += out_ * xs_.middleCols(shift(ab), cols).transpose();
+      gb += out_.rowwise().sum();
+      if (dx) {
+        dxs_.setZero(xs_.rows(), xs_.cols());
+        for (int ab = 0; ab < q_ * q_; ++ab)
+          dxs_.middleCols(shift(ab), cols).noalias() += wq_.middleRows(ab * o_, o_).transpose() * out_;
+#pragma omp parallel for schedule(static) if (m > 1)
+        for (int j = 0; j < m; ++j) depth_to_space(dx->row(n0 + j).data(), j);
+      }
+    }
+    for_each_weight([&](std::size_t w, Eigen::Index r, int c) { g_[w] += gq_(r, c); });
+  }
+
   Shape in_;
   int o_, k_, s_, ho_, wo_;
+  int q_, hp_, wp_;  // shifted path: kernel in blocks, block grid
+  bool shifted_ = false;
   T* p_ = nullptr;
   T* g_ = nullptr;
   Mat<T> col_, out_, dcol_;
-  std::vector<T> phases_;  // each input row split by x mod stride
+  Mat<T> xs_, dxs_, wq_, gq_;  // shifted path: space-to-depth input and its gradient, regrouped weights
 };
 
 template <class T>
@@ -264,8 +364,8 @@ std::unique_ptr<Layer<T>> make_linear(Shape in, int out) {
   return std::make_unique<Linear<T>>(in, out);
 }
 template <class T>
-std::unique_ptr<Layer<T>> make_conv2d(Shape in, int out_channels, int kernel, int stride) {
-  return std::make_unique<Conv2d<T>>(in, out_channels, kernel, stride);
+std::unique_ptr<Layer<T>> make_conv2d(Shape in, int out_channels, int kernel, int stride, ConvAlgorithm algo) {
+  return std::make_unique<Conv2d<T>>(in, out_channels, kernel, stride, algo);
 }
 template <class T>
 std::unique_ptr<Layer<T>> make_activation(Shape in, const std::string& kind) {
@@ -274,8 +374,8 @@ std::unique_ptr<Layer<T>> make_activation(Shape in, const std::string& kind) {
 
 template std::unique_ptr<Layer<float>> make_linear<float>(Shape, int);
 template std::unique_ptr<Layer<double>> make_linear<double>(Shape, int);
-template std::unique_ptr<Layer<float>> make_conv2d<float>(Shape, int, int, int);
-template std::unique_ptr<Layer<double>> make_conv2d<double>(Shape, int, int, int);
+template std::unique_ptr<Layer<float>> make_conv2d<float>(Shape, int, int, int, ConvAlgorithm);
+template std::unique_ptr<Layer<double>> make_conv2d<double>(Shape, int, int, int, ConvAlgorithm);
 template std::unique_ptr<Layer<float>> make_activation<float>(Shape, const std::string&);
 template std::unique_ptr<Layer<double>> make_activation<double>(Shape, const std::string&);
 

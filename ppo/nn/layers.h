@@ -51,8 +51,16 @@ class Layer {
 
 template <class T>
 std::unique_ptr<Layer<T>> make_linear(Shape in, int out);
+// How a Conv2d computes. kIm2col: one GEMM over a patch matrix. kShifted (a stride that divides
+// the kernel): space-to-depth, then one GEMM per kernel block read in place, no patch matrix, at the
+// cost of computing (and discarding) a border. kAuto: shifted where that border is <= 25% of the
+// work (conv1 and conv2 of the Nature CNN), else im2col. Both give the same values up to summation
+// order.
+enum class ConvAlgorithm { kAuto, kIm2col, kShifted };
+
 template <class T>
-std::unique_ptr<Layer<T>> make_conv2d(Shape in, int out_channels, int kernel, int stride);
+std::unique_ptr<Layer<T>> make_conv2d(Shape in, int out_channels, int kernel, int stride,
+                                      ConvAlgorithm algo = ConvAlgorithm::kAuto);
 // "relu", "tanh", "elu", "gelu" (tanh approximation); shape-preserving.
 template <class T>
 std::unique_ptr<Layer<T>> make_activation(Shape in, const std::string& kind);

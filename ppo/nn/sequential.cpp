@@ -13,8 +13,8 @@ Sequential<T>& Sequential<T>::add(std::unique_ptr<Layer<T>> l) {
 }
 
 template <class T>
-Sequential<T>& Sequential<T>::conv2d(int out_channels, int kernel, int stride) {
-  return add(make_conv2d<T>(shape_, out_channels, kernel, stride));
+Sequential<T>& Sequential<T>::conv2d(int out_channels, int kernel, int stride, ConvAlgorithm algo) {
+  return add(make_conv2d<T>(shape_, out_channels, kernel, stride, algo));
 }
 template <class T>
 Sequential<T>& Sequential<T>::linear(int out) {

@@ -19,7 +19,7 @@ class Sequential {
  public:
   explicit Sequential(Shape input) : input_(input), shape_(input) {}
 
-  Sequential& conv2d(int out_channels, int kernel, int stride);
+  Sequential& conv2d(int out_channels, int kernel, int stride, ConvAlgorithm algo = ConvAlgorithm::kAuto);
   Sequential& linear(int out);
   Sequential& activation(const std::string& kind);
   // Binds every layer to the flat buffers; call after the last layer is added.

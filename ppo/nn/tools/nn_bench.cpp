@@ -6,6 +6,7 @@
 #include <random>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -92,46 +93,66 @@ Flops count_flops(const nn::Sequential<float>& net) {
 
 // Per layer of the Nature CNN at batch 256: forward and backward (the first layer without an input
 // gradient, as in training), each with its GFLOP/s, so a reader sees which layer misses the GEMM rate.
+// A conv that can run either algorithm is timed both ways (an A/B in one process); the sum counts
+// the one the network picks.
 void layer_breakdown(GemmBaseline& g, int reps) {
   const int batch = 256;
-  std::vector<std::unique_ptr<nn::Layer<float>>> layers;
-  nn::Shape s{4, 84, 84};
-  auto add = [&](std::unique_ptr<nn::Layer<float>> l) {
-    s = l->output_shape();
-    layers.push_back(std::move(l));
+  struct Entry {
+    std::unique_ptr<nn::Layer<float>> layer;
+    nn::Shape in;
+    bool first, counted;
+    const char* label;
   };
-  add(nn::make_conv2d<float>(s, 32, 8, 4));
-  add(nn::make_activation<float>(s, "relu"));
-  add(nn::make_conv2d<float>(s, 64, 4, 2));
-  add(nn::make_activation<float>(s, "relu"));
-  add(nn::make_conv2d<float>(s, 64, 3, 1));
-  add(nn::make_activation<float>(s, "relu"));
-  add(nn::make_linear<float>(s, 512));
+  std::vector<Entry> entries;
+  nn::Shape s{4, 84, 84};
+  auto conv = [&](int out, int k, int stride) {
+    const bool first = entries.empty();
+    auto picked = nn::make_conv2d<float>(s, out, k, stride);
+    if (k % stride == 0) {
+      entries.push_back({nn::make_conv2d<float>(s, out, k, stride, nn::ConvAlgorithm::kIm2col), s, first, false, "im2col"});
+      entries.push_back({nn::make_conv2d<float>(s, out, k, stride, nn::ConvAlgorithm::kShifted), s, first, false, "shifted"});
+    }
+    const nn::Shape in = s;
+    s = picked->output_shape();
+    entries.push_back({std::move(picked), in, first, true, "picked"});
+  };
+  auto other = [&](std::unique_ptr<nn::Layer<float>> l) {
+    const nn::Shape in = s;
+    s = l->output_shape();
+    entries.push_back({std::move(l), in, false, true, ""});
+  };
+  conv(32, 8, 4);
+  other(nn::make_activation<float>(s, "relu"));
+  conv(64, 4, 2);
+  other(nn::make_activation<float>(s, "relu"));
+  conv(64, 3, 1);
+  other(nn::make_activation<float>(s, "relu"));
+  other(nn::make_linear<float>(s, 512));
   std::mt19937_64 rng(1);
-  nn::Shape in{4, 84, 84};
   double total = 0;
   fmt::print("  per layer, batch {} (forward | backward):\n", batch);
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    nn::Layer<float>& l = *layers[i];
+  for (Entry& e : entries) {
+    nn::Layer<float>& l = *e.layer;
     std::vector<float> params(l.num_params()), grads(l.num_params());
     l.bind(params.data(), grads.data());
     l.init(nn::InitKind::kOrthogonal, 1.4142, rng);
     const nn::Shape out = l.output_shape();
-    const nn::Mat<float> x = nn::Mat<float>::Random(batch, in.size());
-    nn::Mat<float> y(batch, out.size()), dx(batch, in.size());
+    const nn::Mat<float> x = nn::Mat<float>::Random(batch, e.in.size());
+    nn::Mat<float> y(batch, out.size()), dx(batch, e.in.size());
     const nn::Mat<float> dy = nn::Mat<float>::Random(batch, out.size());
     const double macs = l.num_params() > 0 ? static_cast<double>(l.num_params() - out.c) * out.h * out.w * batch : 0;
     const Timing tf = timed_against_gemm(g, 2 * macs, [&] { l.forward(x, y); }, reps);
-    const Timing tb = timed_against_gemm(g, 2 * macs * (i == 0 ? 1 : 2), [&] { l.backward(x, y, dy, i == 0 ? nullptr : &dx); }, reps);
-    total += tf.seconds + tb.seconds;
+    const Timing tb =
+        timed_against_gemm(g, 2 * macs * (e.first ? 1 : 2), [&] { l.backward(x, y, dy, e.first ? nullptr : &dx); }, reps);
+    if (e.counted) total += tf.seconds + tb.seconds;
+    const std::string name = l.name() + (*e.label ? std::string(" ") + e.label : "");
     if (macs > 0)
-      fmt::print("    {:28s} {:7.2f} ms {:4.0f}% | {:7.2f} ms {:4.0f}% of GEMM\n", l.name(), 1e3 * tf.seconds,
+      fmt::print("    {:36s} {:7.2f} ms {:4.0f}% | {:7.2f} ms {:4.0f}% of GEMM\n", name, 1e3 * tf.seconds,
                  100 * tf.ratio, 1e3 * tb.seconds, 100 * tb.ratio);
     else
-      fmt::print("    {:28s} {:7.2f} ms      | {:7.2f} ms\n", l.name(), 1e3 * tf.seconds, 1e3 * tb.seconds);
-    in = out;
+      fmt::print("    {:36s} {:7.2f} ms      | {:7.2f} ms\n", name, 1e3 * tf.seconds, 1e3 * tb.seconds);
   }
-  fmt::print("    sum of layers {:7.1f} ms\n", 1e3 * total);
+  fmt::print("    sum of the picked layers {:7.1f} ms\n", 1e3 * total);
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 // Every layer and whole networks through the shared gradient check; initialisation; shapes.
 #include <gtest/gtest.h>
 
+#include <random>
+#include <string>
+#include <vector>
+
 #include "gradient_check.h"
 #include "ppo/nn/sequential.h"
 
@@ -33,6 +37,51 @@ TEST(GradientCheck, Conv2dWithStride) {
   big.conv2d(3, 8, 4);
   big.finalize();
   expect_gradients_ok(big, "conv2d 8x8/4");
+}
+
+TEST(GradientCheck, ShiftedConvIncludingItsInputGradient) {
+  // 13x11 leaves pixels past the block grid unread; the second conv's input gradient flows back
+  // through the first's depth-to-space.
+  Sequential<double> net(Shape{3, 13, 11});
+  net.conv2d(4, 4, 2, ConvAlgorithm::kShifted).activation("tanh").conv2d(3, 2, 1, ConvAlgorithm::kShifted).linear(3);
+  net.finalize();
+  expect_gradients_ok(net, "shifted 4x4/2 then 2x2/1");
+}
+
+// The shifted algorithm is the im2col one up to summation order: forward, weight and bias
+// gradients, and input gradient, over shapes with and without leftover pixels and several chunks.
+TEST(Conv2d, ShiftedMatchesIm2col) {
+  struct Case {
+    Shape in;
+    int out, k, s, batch;
+  };
+  for (const Case& c : {Case{{4, 84, 84}, 8, 8, 4, 3}, Case{{3, 23, 19}, 5, 8, 4, 2}, Case{{2, 10, 9}, 3, 4, 2, 35},
+                        Case{{3, 7, 8}, 2, 3, 1, 4}, Case{{1, 6, 6}, 2, 2, 2, 1}}) {
+    auto a = make_conv2d<double>(c.in, c.out, c.k, c.s, ConvAlgorithm::kIm2col);
+    auto b = make_conv2d<double>(c.in, c.out, c.k, c.s, ConvAlgorithm::kShifted);
+    std::vector<double> p(a->num_params()), ga(a->num_params(), 0.0), gb(a->num_params(), 0.0);
+    a->bind(p.data(), ga.data());
+    std::mt19937_64 rng(7);
+    a->init(InitKind::kTorchDefault, 1.0, rng);
+    for (std::size_t i = a->num_params() - c.out; i < p.size(); ++i) p[i] = 0.1 * static_cast<double>(i % 5);
+    b->bind(p.data(), gb.data());
+    const int n_out = a->output_shape().size();
+    const Mat<double> x = Mat<double>::Random(c.batch, c.in.size());
+    const Mat<double> dy = Mat<double>::Random(c.batch, n_out);
+    Mat<double> ya(c.batch, n_out), yb(c.batch, n_out), dxa(c.batch, c.in.size()), dxb(c.batch, c.in.size());
+    a->forward(x, ya);
+    b->forward(x, yb);
+    a->backward(x, ya, dy, &dxa);
+    b->backward(x, yb, dy, &dxb);
+    const std::string what = a->name() + " on " + std::to_string(c.in.h) + "x" + std::to_string(c.in.w);
+    EXPECT_LT((ya - yb).cwiseAbs().maxCoeff(), 1e-12) << what;
+    EXPECT_LT((dxa - dxb).cwiseAbs().maxCoeff(), 1e-12) << what;
+    double gerr = 0;
+    for (std::size_t i = 0; i < ga.size(); ++i) gerr = std::max(gerr, std::abs(ga[i] - gb[i]));
+    EXPECT_LT(gerr, 1e-10) << what;
+    EXPECT_GT(Eigen::Map<const Eigen::VectorXd>(ga.data(), ga.size()).cwiseAbs().maxCoeff(), 0.1) << what;
+  }
+  EXPECT_THROW(make_conv2d<double>(Shape{1, 9, 9}, 2, 3, 2, ConvAlgorithm::kShifted), std::invalid_argument);
 }
 
 TEST(GradientCheck, EachActivation) {
