@@ -1,5 +1,6 @@
 #include "ppo/nn/layers.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -96,9 +97,9 @@ class Conv2d final : public Layer<T> {
     q_ = k_ / s_;
     hp_ = ho_ + q_ - 1;
     wp_ = wo_ + q_ - 1;
-    const bool can_shift = k_ % s_ == 0;
+    const bool can_shift = k_ % s_ == 0 && s_ <= 16;
     if (algo == ConvAlgorithm::kShifted && !can_shift)
-      throw std::invalid_argument("conv2d: the shifted algorithm needs a stride that divides the kernel");
+      throw std::invalid_argument("conv2d: the shifted algorithm needs a stride (at most 16) that divides the kernel");
     // Auto: shifted where it wastes little. Its GEMMs also compute the q-1 block columns and rows
     // past the output's edge, then discard them. Measured with `nn-bench --layers` (both ways in one
     // process): 9% waste (8x8/4 on 84x84) and 19% (4x4/2 on 20x20) are 20-30% faster than im2col;
@@ -228,30 +229,48 @@ class Conv2d final : public Layer<T> {
               depth_channel(c, ky % s_, kx % s_));
           }
   }
-  void space_to_depth(const T* img, int j) {
+  // Row by row: one input row holds, for its dy, the wp blocks' dx = 0..s-1 interleaved. With the
+  // stride known at compile time (2 and 4 in the Nature CNN) the compiler vectorises the strided
+  // accesses; the runtime-stride loop was ~6% of a training run.
+  template <int S>
+  static void deinterleave(const T* src, T* const* dst, int n, int s) {
+    const int st = S > 0 ? S : s;
+    for (int dx = 0; dx < st; ++dx)
+      for (int bx = 0; bx < n; ++bx) dst[dx][bx] = src[bx * st + dx];
+  }
+  template <int S>
+  static void interleave(const T* const* src, T* dst, int n, int s) {
+    const int st = S > 0 ? S : s;
+    for (int dx = 0; dx < st; ++dx)
+      for (int bx = 0; bx < n; ++bx) dst[bx * st + dx] = src[dx][bx];
+  }
+  // Calls f(row of the image, one row pointer per dx into m, which is xs_ or dxs_) for sample j.
+  template <class Img, class Buf, class F>
+  void for_each_row(Img* img, Buf& m, int j, F&& f) const {
     const Eigen::Index base = j * grid();
+    std::array<decltype(m.row(0).data()), 16> rows{};
     for (int c = 0; c < in_.c; ++c)
       for (int by = 0; by < hp_; ++by)
         for (int dy = 0; dy < s_; ++dy) {
-          const T* src = img + (static_cast<std::size_t>(c) * in_.h + by * s_ + dy) * in_.w;
-          for (int dx = 0; dx < s_; ++dx) {
-            T* dst = xs_.row(depth_channel(c, dy, dx)).data() + base + static_cast<Eigen::Index>(by) * wp_;
-            for (int bx = 0; bx < wp_; ++bx) dst[bx] = src[bx * s_ + dx];
-          }
+          for (int dx = 0; dx < s_; ++dx)
+            rows[dx] = m.row(depth_channel(c, dy, dx)).data() + base + static_cast<Eigen::Index>(by) * wp_;
+          f(img + (static_cast<std::size_t>(c) * in_.h + by * s_ + dy) * in_.w, rows.data());
         }
   }
-  void depth_to_space(T* img, int j) const {
-    const Eigen::Index base = j * grid();
+  void space_to_depth(const T* img, int j) {
+    for_each_row(img, xs_, j, [&](const T* src, T* const* dst) {
+      if (s_ == 4) deinterleave<4>(src, dst, wp_, s_);
+      else if (s_ == 2) deinterleave<2>(src, dst, wp_, s_);
+      else deinterleave<0>(src, dst, wp_, s_);
+    });
+  }
+  void depth_to_space(T* img, int j) {
     std::fill(img, img + in_.size(), T(0));  // pixels past the block grid get no gradient
-    for (int c = 0; c < in_.c; ++c)
-      for (int by = 0; by < hp_; ++by)
-        for (int dy = 0; dy < s_; ++dy) {
-          T* dst = img + (static_cast<std::size_t>(c) * in_.h + by * s_ + dy) * in_.w;
-          for (int dx = 0; dx < s_; ++dx) {
-            const T* src = dxs_.row(depth_channel(c, dy, dx)).data() + base + static_cast<Eigen::Index>(by) * wp_;
-            for (int bx = 0; bx < wp_; ++bx) dst[bx * s_ + dx] = src[bx];
-          }
-        }
+    for_each_row(img, dxs_, j, [&](T* dst, T* const* src) {
+      if (s_ == 4) interleave<4>(src, dst, wp_, s_);
+      else if (s_ == 2) interleave<2>(src, dst, wp_, s_);
+      else interleave<0>(src, dst, wp_, s_);
+    });
   }
   void forward_shifted(const Mat<T>& x, Mat<T>& y) {
     const VecMap<T> b(p_ + wsize(), o_);
