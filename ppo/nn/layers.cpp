@@ -1,10 +1,12 @@
 #include "ppo/nn/layers.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 
 #include <Eigen/QR>
+#include <omp.h>
 
 namespace kerb::nn {
 namespace {
@@ -82,9 +84,22 @@ class Linear final : public Layer<T> {
   T* g_ = nullptr;
 };
 
-// Convolution without padding, by im2col: samples are processed in chunks so each chunk is one
-// large GEMM, out(O, chunk*HoWo) = W(O, CKK) col(CKK, chunk*HoWo), which runs near GEMM speed where
-// one GEMM per sample (HoWo = 49..400 columns) would not.
+// Convolution without padding. Samples are processed in chunks so each chunk is one large GEMM
+// (or q*q of them), which runs near GEMM speed where one GEMM per sample (HoWo = 49..400 columns)
+// would not. Two algorithms (ConvAlgorithm in layers.h):
+//  - im2col: out(O, chunk*HoWo) = W(O, CKK) col(CKK, chunk*HoWo).
+//  - shifted (kernel k a multiple of stride s, q = k/s): space-to-depth by s turns the k x k / s
+//    convolution into a q x q / 1 one over C*s*s channels on the hp x wp grid of s x s blocks. A
+//    q x q / 1 convolution is a sum of q*q GEMMs, one per kernel offset (a, b), and when the outputs
+//    are laid out on the block grid's own pitch (sample j at column j*hp*wp, output (oy, ox) at
+//    oy*wp + ox), offset (a, b) is the column shift a*wp + b: every GEMM reads the space-to-depth
+//    buffer in place and no im2col matrix is built (im2col was ~40% of conv1's time). Columns with
+//    ox >= wo or oy >= ho are computed and discarded; in backward their dy is zero.
+// Threads: outside a parallel region with several OpenMP threads, the batch is split into one
+// contiguous part per thread, each with its own buffers and single-threaded GEMMs (Eigen's own
+// threading does not speed up these GEMMs); weight gradients are summed over the parts in thread
+// order, so results are deterministic for a given thread count. Inside a parallel region (PPO's
+// data-parallel halves) a call runs on its caller's thread.
 template <class T>
 class Conv2d final : public Layer<T> {
  public:
@@ -100,8 +115,7 @@ class Conv2d final : public Layer<T> {
     const bool can_shift = k_ % s_ == 0 && s_ <= 16;
     if (algo == ConvAlgorithm::kShifted && !can_shift)
       throw std::invalid_argument("conv2d: the shifted algorithm needs a stride (at most 16) that divides the kernel");
-    // Auto: shifted where it wastes little. Its GEMMs also compute the q-1 block columns and rows
-    // past the output's edge, then discard them. Measured with `nn-bench --layers` (both ways in one
+    // Auto: shifted where it wastes little. Measured with `nn-bench --layers` (both ways in one
     // process): 9% waste (8x8/4 on 84x84) and 19% (4x4/2 on 20x20) are 20-30% faster than im2col;
     // 40% (3x3/1 on 9x9) is slower.
     const double waste = 1.0 - static_cast<double>(ho_) * wo_ / (static_cast<double>(hp_) * wp_);
@@ -124,75 +138,125 @@ class Conv2d final : public Layer<T> {
     }
   }
   void forward(const Mat<T>& x, Mat<T>& y) override {
-    if (shifted_) return forward_shifted(x, y);
-    const RowMap<T> w(p_, o_, in_.c * k_ * k_);
-    const VecMap<T> b(p_ + wsize(), o_);
-    const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
-    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
-      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
-      prepare(m);
-#pragma omp parallel for schedule(static) if (m > 1)
-      for (int j = 0; j < m; ++j) im2col(x.row(n0 + j).data(), j);
-      out_.noalias() = w * col_;
-      for (int j = 0; j < m; ++j) {
-        RowMap<T> yo(y.row(n0 + j).data(), o_, hw);
-        yo = out_.middleCols(j * hw, hw);
-        yo.colwise() += b;
-      }
-    }
+    if (shifted_) regroup_weights();
+    for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m, bool inner) {
+      if (shifted_) forward_shifted(w, x, y, n0, m, inner);
+      else forward_im2col(w, x, y, n0, m, inner);
+    });
   }
   void backward(const Mat<T>& x, const Mat<T>&, const Mat<T>& dy, Mat<T>* dx) override {
-    if (shifted_) return backward_shifted(x, dy, dx);
-    const RowMap<T> w(p_, o_, in_.c * k_ * k_);
+    if (shifted_) regroup_weights();
+    const int parts = for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m, bool inner) {
+      if (shifted_) backward_shifted(w, x, dy, dx, n0, m, inner);
+      else backward_im2col(w, x, dy, dx, n0, m, inner);
+    }, /*zero_grads=*/true);
     RowMap<T> gw(g_, o_, in_.c * k_ * k_);
     VecMap<T> gb(g_ + wsize(), o_);
-    const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
-    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
-      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
-      prepare(m);
-#pragma omp parallel for schedule(static) if (m > 1)
-      for (int j = 0; j < m; ++j) {
-        im2col(x.row(n0 + j).data(), j);  // recomputed rather than kept: cheap next to the GEMMs
-        out_.middleCols(j * hw, hw) = Eigen::Map<const Mat<T>>(dy.row(n0 + j).data(), o_, hw);
-      }
-      gw.noalias() += out_ * col_.transpose();
-      gb += out_.rowwise().sum();
-      if (dx) {
-        dcol_.noalias() = w.transpose() * out_;
-#pragma omp parallel for schedule(static) if (m > 1)
-        for (int j = 0; j < m; ++j) col2im(dx->row(n0 + j).data(), j);
-      }
+    for (int t = 0; t < parts; ++t) {
+      const Work& w = work_[t];
+      if (shifted_) for_each_weight([&](std::size_t i, Eigen::Index r, int c) { g_[i] += w.gw(r, c); });
+      else gw += w.gw;
+      gb += w.gb;
     }
   }
 
  private:
+  struct Work {  // one thread's buffers, sized on first use
+    Mat<T> col, out, dcol;  // im2col path: patches, the chunk's output or dy, patches' gradient
+    Mat<T> xs, dxs;         // shifted path: space-to-depth input and its gradient
+    Mat<T> gw;              // this part's weight gradient, in its path's layout
+    Eigen::Matrix<T, Eigen::Dynamic, 1> gb;
+  };
   std::size_t wsize() const { return static_cast<std::size_t>(o_) * in_.c * k_ * k_; }
-  void prepare(int m) {
-    const Eigen::Index cols = static_cast<Eigen::Index>(m) * ho_ * wo_;
-    col_.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, cols);  // no-op once sized
-    out_.resize(o_, cols);
-    dcol_.resize(col_.rows(), cols);
+
+  // Calls f(work, first sample, chunk size, inner) for every chunk of a batch of n samples, split in
+  // one contiguous part per thread; `inner` says whether f may spread its own loops over threads
+  // (only when the batch runs as one part). Returns the number of parts.
+  template <class F>
+  int for_each_part(Eigen::Index n, F&& f, bool zero_grads = false) {
+    if (n <= 0) return 0;
+    const int parts = omp_in_parallel() ? 1 : static_cast<int>(std::clamp<Eigen::Index>(omp_get_max_threads(), 1, n));
+    if (static_cast<int>(work_.size()) < parts) work_.resize(parts);
+    auto run_part = [&](int t, bool inner) {
+      Work& w = work_[t];
+      if (zero_grads) {
+        w.gw.setZero(shifted_ ? wq_.rows() : o_, shifted_ ? wq_.cols() : in_.c * k_ * k_);
+        w.gb.setZero(o_);
+      }
+      const Eigen::Index begin = n * t / parts, end = n * (t + 1) / parts;
+      for (Eigen::Index n0 = begin; n0 < end; n0 += kChunk)
+        f(w, n0, static_cast<int>(std::min<Eigen::Index>(kChunk, end - n0)), inner);
+    };
+    // One part runs outside any OpenMP construct: a region nested in even a one-thread team makes
+    // libgomp start fresh threads for Eigen's GEMMs on every call (batch 1 went 0.5 -> 9 ms).
+    if (parts == 1) {
+      run_part(0, true);
+      return 1;
+    }
+#pragma omp parallel for num_threads(parts) schedule(static, 1)
+    for (int t = 0; t < parts; ++t) run_part(t, false);
+    return parts;
   }
-  // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col_.
-  void im2col(const T* img, int j) {
+
+  // --- im2col ---
+  void prepare_im2col(Work& w, int m, bool with_dcol) const {
+    const Eigen::Index cols = static_cast<Eigen::Index>(m) * ho_ * wo_;
+    w.col.resize(static_cast<Eigen::Index>(in_.c) * k_ * k_, cols);  // no-op once sized
+    w.out.resize(o_, cols);
+    if (with_dcol) w.dcol.resize(w.col.rows(), cols);
+  }
+  void forward_im2col(Work& w, const Mat<T>& x, Mat<T>& y, Eigen::Index n0, int m, bool inner) const {
+    const RowMap<T> wt(p_, o_, in_.c * k_ * k_);
+    const VecMap<T> b(p_ + wsize(), o_);
+    const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
+    prepare_im2col(w, m, false);
+#pragma omp parallel for schedule(static) if (inner && m > 1)
+    for (int j = 0; j < m; ++j) im2col(w.col, x.row(n0 + j).data(), j);
+    w.out.noalias() = wt * w.col;
+    for (int j = 0; j < m; ++j) {
+      RowMap<T> yo(y.row(n0 + j).data(), o_, hw);
+      yo = w.out.middleCols(j * hw, hw);
+      yo.colwise() += b;
+    }
+  }
+  void backward_im2col(Work& w, const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx, Eigen::Index n0, int m,
+                       bool inner) const {
+    const RowMap<T> wt(p_, o_, in_.c * k_ * k_);
+    const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
+    prepare_im2col(w, m, dx != nullptr);
+#pragma omp parallel for schedule(static) if (inner && m > 1)
+    for (int j = 0; j < m; ++j) {
+      im2col(w.col, x.row(n0 + j).data(), j);  // recomputed rather than kept: cheap next to the GEMMs
+      w.out.middleCols(j * hw, hw) = Eigen::Map<const Mat<T>>(dy.row(n0 + j).data(), o_, hw);
+    }
+    w.gw.noalias() += w.out * w.col.transpose();
+    w.gb += w.out.rowwise().sum();
+    if (dx) {
+      w.dcol.noalias() = wt.transpose() * w.out;
+#pragma omp parallel for schedule(static) if (inner && m > 1)
+      for (int j = 0; j < m; ++j) col2im(w.dcol, dx->row(n0 + j).data(), j);
+    }
+  }
+  // Sample j of the chunk goes to columns [j*HoWo, (j+1)*HoWo) of col.
+  void im2col(Mat<T>& col, const T* img, int j) const {
     const std::size_t off = static_cast<std::size_t>(j) * ho_ * wo_;
     for (int c = 0; c < in_.c; ++c)
       for (int ky = 0; ky < k_; ++ky)
         for (int kx = 0; kx < k_; ++kx) {
-          T* dst = col_.row((c * k_ + ky) * k_ + kx).data() + off;
+          T* dst = col.row((c * k_ + ky) * k_ + kx).data() + off;
           for (int oy = 0; oy < ho_; ++oy) {
             const T* src = img + (static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * in_.w + kx;
             for (int ox = 0; ox < wo_; ++ox) dst[oy * wo_ + ox] = src[ox * s_];
           }
         }
   }
-  void col2im(T* img, int j) {
+  void col2im(const Mat<T>& dcol, T* img, int j) const {
     const std::size_t off = static_cast<std::size_t>(j) * ho_ * wo_;
     std::fill(img, img + in_.size(), T(0));
     for (int c = 0; c < in_.c; ++c)
       for (int ky = 0; ky < k_; ++ky)
         for (int kx = 0; kx < k_; ++kx) {
-          const T* src = dcol_.row((c * k_ + ky) * k_ + kx).data() + off;
+          const T* src = dcol.row((c * k_ + ky) * k_ + kx).data() + off;
           for (int oy = 0; oy < ho_; ++oy) {
             T* dst = img + (static_cast<std::size_t>(c) * in_.h + oy * s_ + ky) * in_.w + kx;
             for (int ox = 0; ox < wo_; ++ox) dst[ox * s_] += src[oy * wo_ + ox];
@@ -200,24 +264,18 @@ class Conv2d final : public Layer<T> {
         }
   }
 
-  // The shifted path (kernel k a multiple of stride s, q = k/s). Space-to-depth by s turns the
-  // k x k / s convolution into a q x q / 1 one over C*s*s channels on the hp x wp grid of s x s
-  // blocks. A q x q / 1 convolution is a sum of q*q GEMMs, one per kernel offset (a, b), and when
-  // the outputs are laid out on the block grid's own pitch (sample j at column j*hp*wp, output
-  // (oy, ox) at oy*wp + ox), offset (a, b) is the column shift a*wp + b: every GEMM reads the
-  // space-to-depth buffer in place, and no im2col matrix is built (it was ~40% of conv1's time).
-  // Columns with ox >= wo or oy >= ho are computed and discarded; in backward their dy is zero.
+  // --- shifted ---
   Eigen::Index grid() const { return static_cast<Eigen::Index>(hp_) * wp_; }
   Eigen::Index shift(int ab) const { return static_cast<Eigen::Index>(ab / q_) * wp_ + ab % q_; }
   int depth_channel(int c, int dy, int dx) const { return (c * s_ + dy) * s_ + dx; }
-  void prepare_shifted(int m) {
+  void prepare_shifted(Work& w, int m) const {
     const Eigen::Index cols = (m - 1) * grid() + static_cast<Eigen::Index>(ho_) * wp_;
     // q-1 columns past the last sample: the shifted reads of its discarded columns reach them.
-    xs_.resize(static_cast<Eigen::Index>(in_.c) * s_ * s_, m * grid() + q_ - 1);
-    xs_.rightCols(q_ - 1).setZero();
-    out_.resize(o_, cols);
+    w.xs.resize(static_cast<Eigen::Index>(in_.c) * s_ * s_, m * grid() + q_ - 1);
+    w.xs.rightCols(q_ - 1).setZero();
+    w.out.resize(o_, cols);
   }
-  // Weight (o, c, a*s+dy, b*s+dx) -> wq_ block ab = a*q+b, row o, column depth_channel(c, dy, dx).
+  // Weight (o, c, a*s+dy, b*s+dx) <-> wq_ block ab = a*q+b, row o, column depth_channel(c, dy, dx).
   template <class F>
   void for_each_weight(F&& f) const {
     for (int oo = 0; oo < o_; ++oo)
@@ -228,6 +286,10 @@ class Conv2d final : public Layer<T> {
             f((static_cast<std::size_t>(oo * in_.c + c) * k_ + ky) * k_ + kx, ab * o_ + oo,
               depth_channel(c, ky % s_, kx % s_));
           }
+  }
+  void regroup_weights() {
+    wq_.resize(static_cast<Eigen::Index>(q_) * q_ * o_, static_cast<Eigen::Index>(in_.c) * s_ * s_);
+    for_each_weight([&](std::size_t i, Eigen::Index r, int c) { wq_(r, c) = p_[i]; });
   }
   // Row by row: one input row holds, for its dy, the wp blocks' dx = 0..s-1 interleaved. With the
   // stride known at compile time (2 and 4 in the Nature CNN) the compiler vectorises the strided
@@ -244,88 +306,76 @@ class Conv2d final : public Layer<T> {
     for (int dx = 0; dx < st; ++dx)
       for (int bx = 0; bx < n; ++bx) dst[bx * st + dx] = src[dx][bx];
   }
-  // Calls f(row of the image, one row pointer per dx into m, which is xs_ or dxs_) for sample j.
-  template <class Img, class Buf, class F>
-  void for_each_row(Img* img, Buf& m, int j, F&& f) const {
+  // Calls f(row of the image, one row pointer per dx into buf, which is xs or dxs) for sample j.
+  template <class Img, class F>
+  void for_each_row(Img* img, Mat<T>& buf, int j, F&& f) const {
     const Eigen::Index base = j * grid();
-    std::array<decltype(m.row(0).data()), 16> rows{};
+    std::array<T*, 16> rows{};
     for (int c = 0; c < in_.c; ++c)
       for (int by = 0; by < hp_; ++by)
         for (int dy = 0; dy < s_; ++dy) {
           for (int dx = 0; dx < s_; ++dx)
-            rows[dx] = m.row(depth_channel(c, dy, dx)).data() + base + static_cast<Eigen::Index>(by) * wp_;
+            rows[dx] = buf.row(depth_channel(c, dy, dx)).data() + base + static_cast<Eigen::Index>(by) * wp_;
           f(img + (static_cast<std::size_t>(c) * in_.h + by * s_ + dy) * in_.w, rows.data());
         }
   }
-  void space_to_depth(const T* img, int j) {
-    for_each_row(img, xs_, j, [&](const T* src, T* const* dst) {
+  void space_to_depth(Mat<T>& xs, const T* img, int j) const {
+    for_each_row(img, xs, j, [&](const T* src, T* const* dst) {
       if (s_ == 4) deinterleave<4>(src, dst, wp_, s_);
       else if (s_ == 2) deinterleave<2>(src, dst, wp_, s_);
       else deinterleave<0>(src, dst, wp_, s_);
     });
   }
-  void depth_to_space(T* img, int j) {
+  void depth_to_space(Mat<T>& dxs, T* img, int j) const {
     std::fill(img, img + in_.size(), T(0));  // pixels past the block grid get no gradient
-    for_each_row(img, dxs_, j, [&](T* dst, T* const* src) {
+    for_each_row(img, dxs, j, [&](T* dst, T* const* src) {
       if (s_ == 4) interleave<4>(src, dst, wp_, s_);
       else if (s_ == 2) interleave<2>(src, dst, wp_, s_);
       else interleave<0>(src, dst, wp_, s_);
     });
   }
-  void forward_shifted(const Mat<T>& x, Mat<T>& y) {
+  void forward_shifted(Work& w, const Mat<T>& x, Mat<T>& y, Eigen::Index n0, int m, bool inner) const {
     const VecMap<T> b(p_ + wsize(), o_);
-    wq_.resize(static_cast<Eigen::Index>(q_) * q_ * o_, static_cast<Eigen::Index>(in_.c) * s_ * s_);
-    for_each_weight([&](std::size_t w, Eigen::Index r, int c) { wq_(r, c) = p_[w]; });
-    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
-      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
-      prepare_shifted(m);
-#pragma omp parallel for schedule(static) if (m > 1)
-      for (int j = 0; j < m; ++j) space_to_depth(x.row(n0 + j).data(), j);
-      const Eigen::Index cols = out_.cols();
-      out_.noalias() = wq_.topRows(o_) * xs_.leftCols(cols);
-      for (int ab = 1; ab < q_ * q_; ++ab) out_.noalias() += wq_.middleRows(ab * o_, o_) * xs_.middleCols(shift(ab), cols);
-      for (int j = 0; j < m; ++j)
-        for (int oo = 0; oo < o_; ++oo) {
-          T* dst = y.row(n0 + j).data() + static_cast<std::size_t>(oo) * ho_ * wo_;
-          for (int oy = 0; oy < ho_; ++oy) {
-            const T* src = out_.row(oo).data() + j * grid() + static_cast<Eigen::Index>(oy) * wp_;
-            for (int ox = 0; ox < wo_; ++ox) dst[oy * wo_ + ox] = src[ox] + b[oo];
-          }
+    prepare_shifted(w, m);
+#pragma omp parallel for schedule(static) if (inner && m > 1)
+    for (int j = 0; j < m; ++j) space_to_depth(w.xs, x.row(n0 + j).data(), j);
+    const Eigen::Index cols = w.out.cols();
+    w.out.noalias() = wq_.topRows(o_) * w.xs.leftCols(cols);
+    for (int ab = 1; ab < q_ * q_; ++ab) w.out.noalias() += wq_.middleRows(ab * o_, o_) * w.xs.middleCols(shift(ab), cols);
+    for (int j = 0; j < m; ++j)
+      for (int oo = 0; oo < o_; ++oo) {
+        T* dst = y.row(n0 + j).data() + static_cast<std::size_t>(oo) * ho_ * wo_;
+        for (int oy = 0; oy < ho_; ++oy) {
+          const T* src = w.out.row(oo).data() + j * grid() + static_cast<Eigen::Index>(oy) * wp_;
+          for (int ox = 0; ox < wo_; ++ox) dst[oy * wo_ + ox] = src[ox] + b[oo];
         }
-    }
+      }
   }
-  void backward_shifted(const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx) {
-    VecMap<T> gb(g_ + wsize(), o_);
-    wq_.resize(static_cast<Eigen::Index>(q_) * q_ * o_, static_cast<Eigen::Index>(in_.c) * s_ * s_);
-    for_each_weight([&](std::size_t w, Eigen::Index r, int c) { wq_(r, c) = p_[w]; });
-    gq_.setZero(wq_.rows(), wq_.cols());
-    for (Eigen::Index n0 = 0; n0 < x.rows(); n0 += kChunk) {
-      const int m = static_cast<int>(std::min<Eigen::Index>(kChunk, x.rows() - n0));
-      prepare_shifted(m);
-      const Eigen::Index cols = out_.cols();
-#pragma omp parallel for schedule(static) if (m > 1)
-      for (int j = 0; j < m; ++j) {
-        space_to_depth(x.row(n0 + j).data(), j);
-        for (int oo = 0; oo < o_; ++oo) {
-          const T* src = dy.row(n0 + j).data() + static_cast<std::size_t>(oo) * ho_ * wo_;
-          T* dst = out_.row(oo).data() + j * grid();
-          const Eigen::Index len = std::min<Eigen::Index>(grid(), cols - j * grid());
-          std::fill(dst, dst + len, T(0));
-          for (int oy = 0; oy < ho_; ++oy) std::copy(src + oy * wo_, src + (oy + 1) * wo_, dst + oy * wp_);
-        }
-      }
-      for (int ab = 0; ab < q_ * q_; ++ab)
-        gq_.middleRows(ab * o_, o_).noalias() += out_ * xs_.middleCols(shift(ab), cols).transpose();
-      gb += out_.rowwise().sum();
-      if (dx) {
-        dxs_.setZero(xs_.rows(), xs_.cols());
-        for (int ab = 0; ab < q_ * q_; ++ab)
-          dxs_.middleCols(shift(ab), cols).noalias() += wq_.middleRows(ab * o_, o_).transpose() * out_;
-#pragma omp parallel for schedule(static) if (m > 1)
-        for (int j = 0; j < m; ++j) depth_to_space(dx->row(n0 + j).data(), j);
+  void backward_shifted(Work& w, const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx, Eigen::Index n0, int m,
+                        bool inner) const {
+    prepare_shifted(w, m);
+    const Eigen::Index cols = w.out.cols();
+#pragma omp parallel for schedule(static) if (inner && m > 1)
+    for (int j = 0; j < m; ++j) {
+      space_to_depth(w.xs, x.row(n0 + j).data(), j);
+      for (int oo = 0; oo < o_; ++oo) {
+        const T* src = dy.row(n0 + j).data() + static_cast<std::size_t>(oo) * ho_ * wo_;
+        T* dst = w.out.row(oo).data() + j * grid();
+        const Eigen::Index len = std::min<Eigen::Index>(grid(), cols - j * grid());
+        std::fill(dst, dst + len, T(0));
+        for (int oy = 0; oy < ho_; ++oy) std::copy(src + oy * wo_, src + (oy + 1) * wo_, dst + oy * wp_);
       }
     }
-    for_each_weight([&](std::size_t w, Eigen::Index r, int c) { g_[w] += gq_(r, c); });
+    for (int ab = 0; ab < q_ * q_; ++ab)
+      w.gw.middleRows(ab * o_, o_).noalias() += w.out * w.xs.middleCols(shift(ab), cols).transpose();
+    w.gb += w.out.rowwise().sum();
+    if (dx) {
+      w.dxs.setZero(w.xs.rows(), w.xs.cols());
+      for (int ab = 0; ab < q_ * q_; ++ab)
+        w.dxs.middleCols(shift(ab), cols).noalias() += wq_.middleRows(ab * o_, o_).transpose() * w.out;
+#pragma omp parallel for schedule(static) if (inner && m > 1)
+      for (int j = 0; j < m; ++j) depth_to_space(w.dxs, dx->row(n0 + j).data(), j);
+    }
   }
 
   Shape in_;
@@ -334,8 +384,8 @@ class Conv2d final : public Layer<T> {
   bool shifted_ = false;
   T* p_ = nullptr;
   T* g_ = nullptr;
-  Mat<T> col_, out_, dcol_;
-  Mat<T> xs_, dxs_, wq_, gq_;  // shifted path: space-to-depth input and its gradient, regrouped weights
+  Mat<T> wq_;               // shifted path: the weights regrouped, one (O, C*s*s) block per kernel offset
+  std::vector<Work> work_;  // one per thread
 };
 
 template <class T>

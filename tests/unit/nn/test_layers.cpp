@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include <omp.h>
 #include <string>
 #include <vector>
 
@@ -82,6 +84,36 @@ TEST(Conv2d, ShiftedMatchesIm2col) {
     EXPECT_GT(Eigen::Map<const Eigen::VectorXd>(ga.data(), ga.size()).cwiseAbs().maxCoeff(), 0.1) << what;
   }
   EXPECT_THROW(make_conv2d<double>(Shape{1, 9, 9}, 2, 3, 2, ConvAlgorithm::kShifted), std::invalid_argument);
+}
+
+// Outside a parallel region a batch is split into one part per thread; the parts must give the
+// single-threaded values (up to the order in which the weight gradients are summed).
+TEST(Conv2d, ThreadPartsMatchOneThread) {
+  const int saved = omp_get_max_threads();
+  for (ConvAlgorithm algo : {ConvAlgorithm::kIm2col, ConvAlgorithm::kShifted}) {
+    auto conv = make_conv2d<double>(Shape{2, 12, 12}, 3, 4, 2, algo);
+    std::vector<double> p(conv->num_params()), g(conv->num_params());
+    conv->bind(p.data(), g.data());
+    std::mt19937_64 rng(3);
+    conv->init(InitKind::kTorchDefault, 1.0, rng);
+    const int n = 37, n_out = conv->output_shape().size();
+    const Mat<double> x = Mat<double>::Random(n, 2 * 12 * 12), dy = Mat<double>::Random(n, n_out);
+    Mat<double> y[2], dx[2];
+    std::vector<double> grads[2];
+    for (int run = 0; run < 2; ++run) {
+      omp_set_num_threads(run == 0 ? 1 : 3);
+      y[run].resize(n, n_out);
+      dx[run].resize(n, x.cols());
+      std::fill(g.begin(), g.end(), 0.0);
+      conv->forward(x, y[run]);
+      conv->backward(x, y[run], dy, &dx[run]);
+      grads[run] = g;
+    }
+    omp_set_num_threads(saved);
+    EXPECT_LT((y[0] - y[1]).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((dx[0] - dx[1]).cwiseAbs().maxCoeff(), 1e-12);
+    for (std::size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(grads[0][i], grads[1][i], 1e-10) << "parameter " << i;
+  }
 }
 
 TEST(GradientCheck, EachActivation) {
