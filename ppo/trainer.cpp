@@ -488,10 +488,18 @@ struct Trainer::Impl {
     auto get = [&](auto& v) {
       if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) fail("truncated");
     };
-    const std::string yaml = get_str();
+    // A checkpoint from an older Kerb lacks the config keys added since; they take their defaults,
+    // as they do when its config.yaml is read, so only a real difference stops the resume.
+    std::string was = get_str();
+    try {
+      PpoConfig stored = defaults_for(cfg.env, cfg.continuous);
+      apply_yaml_text(stored, was, dir + "/checkpoint.bin");
+      was = to_yaml(stored);
+    } catch (const std::exception&) {  // not a config we can read: compared as stored, and named below
+    }
     const std::string now = to_yaml(cfg);
-    if (yaml != now) {
-      std::stringstream a(yaml), b(now);
+    if (was != now) {
+      std::stringstream a(was), b(now);
       std::string la, lb;
       while (std::getline(a, la) && std::getline(b, lb))
         if (la != lb) fail("it was made with '" + la + "' but the config now says '" + lb + "'");

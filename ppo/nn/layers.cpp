@@ -139,16 +139,16 @@ class Conv2d final : public Layer<T> {
   }
   void forward(const Mat<T>& x, Mat<T>& y) override {
     if (shifted_) regroup_weights();
-    for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m, bool inner) {
-      if (shifted_) forward_shifted(w, x, y, n0, m, inner);
-      else forward_im2col(w, x, y, n0, m, inner);
+    for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m) {
+      if (shifted_) forward_shifted(w, x, y, n0, m);
+      else forward_im2col(w, x, y, n0, m);
     });
   }
   void backward(const Mat<T>& x, const Mat<T>&, const Mat<T>& dy, Mat<T>* dx) override {
     if (shifted_) regroup_weights();
-    const int parts = for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m, bool inner) {
-      if (shifted_) backward_shifted(w, x, dy, dx, n0, m, inner);
-      else backward_im2col(w, x, dy, dx, n0, m, inner);
+    const int parts = for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m) {
+      if (shifted_) backward_shifted(w, x, dy, dx, n0, m);
+      else backward_im2col(w, x, dy, dx, n0, m);
     }, /*zero_grads=*/true);
     RowMap<T> gw(g_, o_, in_.c * k_ * k_);
     VecMap<T> gb(g_ + wsize(), o_);
@@ -169,15 +169,14 @@ class Conv2d final : public Layer<T> {
   };
   std::size_t wsize() const { return static_cast<std::size_t>(o_) * in_.c * k_ * k_; }
 
-  // Calls f(work, first sample, chunk size, inner) for every chunk of a batch of n samples, split in
-  // one contiguous part per thread; `inner` says whether f may spread its own loops over threads
-  // (only when the batch runs as one part). Returns the number of parts.
+  // Calls f(work, first sample, chunk size) for every chunk of a batch of n samples, split in one
+  // contiguous part per thread. Returns the number of parts.
   template <class F>
   int for_each_part(Eigen::Index n, F&& f, bool zero_grads = false) {
     if (n <= 0) return 0;
     const int parts = omp_in_parallel() ? 1 : static_cast<int>(std::clamp<Eigen::Index>(omp_get_max_threads(), 1, n));
     if (static_cast<int>(work_.size()) < parts) work_.resize(parts);
-    auto run_part = [&](int t, bool inner) {
+    auto run_part = [&](int t) {
       Work& w = work_[t];
       if (zero_grads) {
         w.gw.setZero(shifted_ ? wq_.rows() : o_, shifted_ ? wq_.cols() : in_.c * k_ * k_);
@@ -185,16 +184,16 @@ class Conv2d final : public Layer<T> {
       }
       const Eigen::Index begin = n * t / parts, end = n * (t + 1) / parts;
       for (Eigen::Index n0 = begin; n0 < end; n0 += kChunk)
-        f(w, n0, static_cast<int>(std::min<Eigen::Index>(kChunk, end - n0)), inner);
+        f(w, n0, static_cast<int>(std::min<Eigen::Index>(kChunk, end - n0)));
     };
     // One part runs outside any OpenMP construct: a region nested in even a one-thread team makes
     // libgomp start fresh threads for Eigen's GEMMs on every call (batch 1 went 0.5 -> 9 ms).
     if (parts == 1) {
-      run_part(0, true);
+      run_part(0);
       return 1;
     }
 #pragma omp parallel for num_threads(parts) schedule(static, 1)
-    for (int t = 0; t < parts; ++t) run_part(t, false);
+    for (int t = 0; t < parts; ++t) run_part(t);
     return parts;
   }
 
@@ -205,12 +204,11 @@ class Conv2d final : public Layer<T> {
     w.out.resize(o_, cols);
     if (with_dcol) w.dcol.resize(w.col.rows(), cols);
   }
-  void forward_im2col(Work& w, const Mat<T>& x, Mat<T>& y, Eigen::Index n0, int m, bool inner) const {
+  void forward_im2col(Work& w, const Mat<T>& x, Mat<T>& y, Eigen::Index n0, int m) const {
     const RowMap<T> wt(p_, o_, in_.c * k_ * k_);
     const VecMap<T> b(p_ + wsize(), o_);
     const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
     prepare_im2col(w, m, false);
-#pragma omp parallel for schedule(static) if (inner && m > 1)
     for (int j = 0; j < m; ++j) im2col(w.col, x.row(n0 + j).data(), j);
     w.out.noalias() = wt * w.col;
     for (int j = 0; j < m; ++j) {
@@ -219,12 +217,10 @@ class Conv2d final : public Layer<T> {
       yo.colwise() += b;
     }
   }
-  void backward_im2col(Work& w, const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx, Eigen::Index n0, int m,
-                       bool inner) const {
+  void backward_im2col(Work& w, const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx, Eigen::Index n0, int m) const {
     const RowMap<T> wt(p_, o_, in_.c * k_ * k_);
     const Eigen::Index hw = static_cast<Eigen::Index>(ho_) * wo_;
     prepare_im2col(w, m, dx != nullptr);
-#pragma omp parallel for schedule(static) if (inner && m > 1)
     for (int j = 0; j < m; ++j) {
       im2col(w.col, x.row(n0 + j).data(), j);  // recomputed rather than kept: cheap next to the GEMMs
       w.out.middleCols(j * hw, hw) = Eigen::Map<const Mat<T>>(dy.row(n0 + j).data(), o_, hw);
@@ -233,7 +229,6 @@ class Conv2d final : public Layer<T> {
     w.gb += w.out.rowwise().sum();
     if (dx) {
       w.dcol.noalias() = wt.transpose() * w.out;
-#pragma omp parallel for schedule(static) if (inner && m > 1)
       for (int j = 0; j < m; ++j) col2im(w.dcol, dx->row(n0 + j).data(), j);
     }
   }
@@ -334,10 +329,9 @@ class Conv2d final : public Layer<T> {
       else interleave<0>(src, dst, wp_, s_);
     });
   }
-  void forward_shifted(Work& w, const Mat<T>& x, Mat<T>& y, Eigen::Index n0, int m, bool inner) const {
+  void forward_shifted(Work& w, const Mat<T>& x, Mat<T>& y, Eigen::Index n0, int m) const {
     const VecMap<T> b(p_ + wsize(), o_);
     prepare_shifted(w, m);
-#pragma omp parallel for schedule(static) if (inner && m > 1)
     for (int j = 0; j < m; ++j) space_to_depth(w.xs, x.row(n0 + j).data(), j);
     const Eigen::Index cols = w.out.cols();
     w.out.noalias() = wq_.topRows(o_) * w.xs.leftCols(cols);
@@ -351,11 +345,9 @@ class Conv2d final : public Layer<T> {
         }
       }
   }
-  void backward_shifted(Work& w, const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx, Eigen::Index n0, int m,
-                        bool inner) const {
+  void backward_shifted(Work& w, const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx, Eigen::Index n0, int m) const {
     prepare_shifted(w, m);
     const Eigen::Index cols = w.out.cols();
-#pragma omp parallel for schedule(static) if (inner && m > 1)
     for (int j = 0; j < m; ++j) {
       space_to_depth(w.xs, x.row(n0 + j).data(), j);
       for (int oo = 0; oo < o_; ++oo) {
@@ -373,7 +365,6 @@ class Conv2d final : public Layer<T> {
       w.dxs.setZero(w.xs.rows(), w.xs.cols());
       for (int ab = 0; ab < q_ * q_; ++ab)
         w.dxs.middleCols(shift(ab), cols).noalias() += wq_.middleRows(ab * o_, o_).transpose() * w.out;
-#pragma omp parallel for schedule(static) if (inner && m > 1)
       for (int j = 0; j < m; ++j) depth_to_space(w.dxs, dx->row(n0 + j).data(), j);
     }
   }

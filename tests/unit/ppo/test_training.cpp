@@ -1,5 +1,7 @@
 // Short seeded Pendulum runs: learning improves the held-out return, and a run paused and resumed
 // from its checkpoint ends bit for bit where the uninterrupted run ends.
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,6 +80,20 @@ TEST(Training, PendulumImprovesAndResumesBitForBit) {
     FAIL() << "a checkpoint from another config was accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("lr: 0.001"), std::string::npos) << e.what();
+  }
+  // A checkpoint from an older Kerb, whose stored config lacks a key added since (`fault` came
+  // after the first long runs), resumes with that key's default.
+  {
+    std::uint64_t n = 0;
+    std::memcpy(&n, ck.data() + 8, sizeof n);
+    std::string yaml = ck.substr(16, n);
+    const auto at = yaml.find("fault: none\n");
+    ASSERT_NE(at, std::string::npos) << yaml;
+    yaml.erase(at, std::string("fault: none\n").size());
+    const std::uint64_t m = yaml.size();
+    std::ofstream(b / "checkpoint.bin", std::ios::binary)
+        << ck.substr(0, 8) + std::string(reinterpret_cast<const char*>(&m), sizeof m) + yaml + ck.substr(16 + n);
+    EXPECT_EQ(Trainer(quick(), b.string(), {"test"}).run(true), 0);
   }
   fs::remove_all(root);
 }
