@@ -84,6 +84,25 @@ class Linear final : public Layer<T> {
   T* g_ = nullptr;
 };
 
+// The shifted algorithm keeps one row pointer per stride phase in a 16-entry array.
+bool can_shift(int k, int s) { return s >= 1 && k % s == 0 && s <= 16; }
+
+}  // namespace
+
+// Shifted where it wastes little: its GEMMs also compute q-1 block rows and columns past the
+// output's edge and discard them. Measured with `nn-bench --layers` (both ways in one process): 9%
+// waste (8x8/4 on 84x84) and 19% (4x4/2 on 20x20) are 20-30% faster than im2col; 40% (3x3/1 on
+// 9x9) is slower.
+ConvAlgorithm pick_conv_algorithm(Shape in, int kernel, int stride) {
+  constexpr double kMaxShiftWaste = 0.25;
+  if (stride < 1 || kernel > in.h || kernel > in.w || !can_shift(kernel, stride)) return ConvAlgorithm::kIm2col;
+  const int q = kernel / stride, ho = (in.h - kernel) / stride + 1, wo = (in.w - kernel) / stride + 1;
+  const double waste = 1.0 - static_cast<double>(ho) * wo / (static_cast<double>(ho + q - 1) * (wo + q - 1));
+  return waste <= kMaxShiftWaste ? ConvAlgorithm::kShifted : ConvAlgorithm::kIm2col;
+}
+
+namespace {
+
 // Convolution without padding. Samples are processed in chunks so each chunk is one large GEMM
 // (or q*q of them), which runs near GEMM speed where one GEMM per sample (HoWo = 49..400 columns)
 // would not. Two algorithms (ConvAlgorithm in layers.h):
@@ -104,7 +123,6 @@ template <class T>
 class Conv2d final : public Layer<T> {
  public:
   static constexpr int kChunk = 16;
-  static constexpr double kMaxShiftWaste = 0.25;
   Conv2d(Shape in, int out, int k, int s, ConvAlgorithm algo) : in_(in), o_(out), k_(k), s_(s) {
     ho_ = (in.h - k) / s + 1;
     wo_ = (in.w - k) / s + 1;
@@ -112,14 +130,10 @@ class Conv2d final : public Layer<T> {
     q_ = k_ / s_;
     hp_ = ho_ + q_ - 1;
     wp_ = wo_ + q_ - 1;
-    const bool can_shift = k_ % s_ == 0 && s_ <= 16;
-    if (algo == ConvAlgorithm::kShifted && !can_shift)
+    if (algo == ConvAlgorithm::kAuto) algo = pick_conv_algorithm(in, k, s);
+    if (algo == ConvAlgorithm::kShifted && !can_shift(k, s))
       throw std::invalid_argument("conv2d: the shifted algorithm needs a stride (at most 16) that divides the kernel");
-    // Auto: shifted where it wastes little. Measured with `nn-bench --layers` (both ways in one
-    // process): 9% waste (8x8/4 on 84x84) and 19% (4x4/2 on 20x20) are 20-30% faster than im2col;
-    // 40% (3x3/1 on 9x9) is slower.
-    const double waste = 1.0 - static_cast<double>(ho_) * wo_ / (static_cast<double>(hp_) * wp_);
-    shifted_ = algo == ConvAlgorithm::kShifted || (algo == ConvAlgorithm::kAuto && can_shift && waste <= kMaxShiftWaste);
+    shifted_ = algo == ConvAlgorithm::kShifted;
   }
   std::string name() const override {
     return "conv2d(" + std::to_string(in_.c) + "->" + std::to_string(o_) + ", " + std::to_string(k_) + "x" +

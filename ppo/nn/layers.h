@@ -57,6 +57,8 @@ std::unique_ptr<Layer<T>> make_linear(Shape in, int out);
 // work (conv1 and conv2 of the Nature CNN), else im2col. Both give the same values up to summation
 // order.
 enum class ConvAlgorithm { kAuto, kIm2col, kShifted };
+// The algorithm kAuto resolves to for a convolution of this shape (never kAuto).
+ConvAlgorithm pick_conv_algorithm(Shape in, int kernel, int stride);
 
 template <class T>
 std::unique_ptr<Layer<T>> make_conv2d(Shape in, int out_channels, int kernel, int stride,

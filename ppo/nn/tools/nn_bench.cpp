@@ -94,7 +94,7 @@ Flops count_flops(const nn::Sequential<float>& net) {
 // Per layer of the Nature CNN at batch 256: forward and backward (the first layer without an input
 // gradient, as in training), each with its GFLOP/s, so a reader sees which layer misses the GEMM rate.
 // A conv that can run either algorithm is timed both ways (an A/B in one process); the sum counts
-// the one the network picks.
+// the one the network picks (pick_conv_algorithm).
 void layer_breakdown(GemmBaseline& g, int reps) {
   const int batch = 256;
   struct Entry {
@@ -107,14 +107,14 @@ void layer_breakdown(GemmBaseline& g, int reps) {
   nn::Shape s{4, 84, 84};
   auto conv = [&](int out, int k, int stride) {
     const bool first = entries.empty();
-    auto picked = nn::make_conv2d<float>(s, out, k, stride);
-    if (k % stride == 0) {
-      entries.push_back({nn::make_conv2d<float>(s, out, k, stride, nn::ConvAlgorithm::kIm2col), s, first, false, "im2col"});
-      entries.push_back({nn::make_conv2d<float>(s, out, k, stride, nn::ConvAlgorithm::kShifted), s, first, false, "shifted"});
-    }
+    const nn::ConvAlgorithm picked = nn::pick_conv_algorithm(s, k, stride);
     const nn::Shape in = s;
-    s = picked->output_shape();
-    entries.push_back({std::move(picked), in, first, true, "picked"});
+    auto add = [&](nn::ConvAlgorithm a, const char* label) {
+      entries.push_back({nn::make_conv2d<float>(in, out, k, stride, a), in, first, a == picked, label});
+    };
+    add(nn::ConvAlgorithm::kIm2col, picked == nn::ConvAlgorithm::kIm2col ? "im2col (picked)" : "im2col");
+    if (k % stride == 0) add(nn::ConvAlgorithm::kShifted, picked == nn::ConvAlgorithm::kShifted ? "shifted (picked)" : "shifted");
+    s = entries.back().layer->output_shape();
   };
   auto other = [&](std::unique_ptr<nn::Layer<float>> l) {
     const nn::Shape in = s;
@@ -147,10 +147,10 @@ void layer_breakdown(GemmBaseline& g, int reps) {
     if (e.counted) total += tf.seconds + tb.seconds;
     const std::string name = l.name() + (*e.label ? std::string(" ") + e.label : "");
     if (macs > 0)
-      fmt::print("    {:36s} {:7.2f} ms {:4.0f}% | {:7.2f} ms {:4.0f}% of GEMM\n", name, 1e3 * tf.seconds,
+      fmt::print("    {:40s} {:7.2f} ms {:4.0f}% | {:7.2f} ms {:4.0f}% of GEMM\n", name, 1e3 * tf.seconds,
                  100 * tf.ratio, 1e3 * tb.seconds, 100 * tb.ratio);
     else
-      fmt::print("    {:36s} {:7.2f} ms      | {:7.2f} ms\n", name, 1e3 * tf.seconds, 1e3 * tb.seconds);
+      fmt::print("    {:40s} {:7.2f} ms      | {:7.2f} ms\n", name, 1e3 * tf.seconds, 1e3 * tb.seconds);
   }
   fmt::print("    sum of the picked layers {:7.1f} ms\n", 1e3 * total);
 }
