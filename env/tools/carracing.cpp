@@ -166,6 +166,15 @@ using clock_type = std::chrono::steady_clock;
 // Drives the pure-pursuit car over several tracks. Each step is timed as physics, then its 96x96
 // frame is drawn and timed apart, so both figures come from the same states, interleaved (drift on
 // a shared machine hits both alike). Resets are timed apart too.
+// FNV-1a over an image's bytes, chained from h.
+std::uint64_t fnv1a(const cv::Mat& img, std::uint64_t h) {
+  for (int y = 0; y < img.rows; ++y) {
+    const std::uint8_t* p = img.ptr<std::uint8_t>(y);
+    for (std::size_t i = 0; i < img.cols * img.elemSize(); ++i) h = (h ^ p[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
 int cmd_bench(int steps) {
   using clock = std::chrono::steady_clock;
   ke::CarRacingConfig cfg;
@@ -174,6 +183,7 @@ int cmd_bench(int steps) {
   std::uint64_t seed = 0;
   double physics_s = 0, render_s = 0, reset_s = 0;
   int resets = 0;
+  std::uint64_t digest = 14695981039346656037ull;
   auto t0 = clock::now();
   auto lap = [&](double& acc) {
     const auto t1 = clock::now();
@@ -190,6 +200,7 @@ int cmd_bench(int steps) {
     lap(physics_s);
     env.render_observation();
     lap(render_s);
+    digest = fnv1a(env.observation(), digest);
     if (r.terminated || r.truncated) {
       env.reset(seed++);
       lap(reset_s);
@@ -205,6 +216,8 @@ int cmd_bench(int steps) {
                            phys_us + render_us);
   std::cout << fmt::format("  rendered step / physics step = {:.2f}\n", (phys_us + render_us) / phys_us);
   std::cout << fmt::format("  reset (track + world + first step) {:.2f} ms\n", 1e3 * reset_s / resets);
+  // Same steps, same frames: a rendering change that claims to change no pixel must keep this.
+  std::cout << fmt::format("  frames digest (FNV-1a over every observation) {:016x}\n", digest);
   return 0;
 }
 
