@@ -96,7 +96,7 @@ void CarRacing::build_world() {
     f->SetSensor(true);
     t.body->GetUserData().pointer = reinterpret_cast<std::uintptr_t>(static_cast<ContactTag*>(&t));
   }
-  road_polys_ = build_road_polys(track_, tiles_);
+  road_ = build_road_mesh(track_, tiles_);
   const TrackPoint& p0 = track_.points[0];
   car_ = std::make_unique<Car>(world_.get(), p0.beta, p0.x, p0.y);
 }
@@ -191,7 +191,7 @@ Scene CarRacing::scene() const {
   s.t = t_;
   s.bg_color = bg_color_;
   s.grass_color = grass_color_;
-  s.road = &road_polys_;
+  s.road = &road_;
   const b2Body* hull = car_->hull();
   s.hull = {hull->GetPosition().x, hull->GetPosition().y, hull->GetAngle()};
   for (int k = 0; k < 4; ++k) {

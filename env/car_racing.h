@@ -98,7 +98,7 @@ class CarRacing {
   std::optional<Track> custom_track_;
   Track track_;
   std::vector<Tile> tiles_;
-  std::vector<RoadPoly> road_polys_;
+  RoadMesh road_;
   std::unique_ptr<Contacts> contacts_;
   std::unique_ptr<b2World> world_;
   std::unique_ptr<Car> car_;

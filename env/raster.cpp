@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace kerb::env {
 namespace {
@@ -30,7 +31,8 @@ struct Partial {
   const Edge* e;
 };
 
-// Coverage in 1/256ths, rounded: within half a level of the exact blend, at integer cost.
+// Coverage in 1/256ths, rounded: within half a level of the exact blend, at integer cost. At 256
+// the result is c exactly (the shift floors (c - px) * 256 + 128 to c - px).
 inline void blend(std::uint8_t* px, Rgb8 c, double cov) {
   const int w = static_cast<int>(cov * 256 + 0.5);
   px[0] = static_cast<std::uint8_t>(px[0] + (((c.r - px[0]) * w + 128) >> 8));
@@ -40,26 +42,50 @@ inline void blend(std::uint8_t* px, Rgb8 c, double cov) {
 
 }  // namespace
 
-Raster::Raster(cv::Mat& image) : img_(image), w_(image.cols), h_(image.rows) {}
+Raster::Raster(cv::Mat& image) : img_(image), w_(image.cols), h_(image.rows), y_end_(image.rows) {}
+
+void Raster::clip_rows(int y_end) { y_end_ = std::clamp(y_end, 0, h_); }
 
 void Raster::clear(Rgb8 c) {
-  if (h_ == 0) return;
+  if (y_end_ == 0) return;
   const SolidRun run(c);
   std::uint8_t* first = img_.ptr<std::uint8_t>(0);
   solid_span(first, 0, w_ - 1, run);
-  for (int y = 1; y < h_; ++y) std::memcpy(img_.ptr<std::uint8_t>(y), first, 3 * static_cast<std::size_t>(w_));
+  for (int y = 1; y < y_end_; ++y) std::memcpy(img_.ptr<std::uint8_t>(y), first, 3 * static_cast<std::size_t>(w_));
 }
 
 Raster::SolidRun::SolidRun(Rgb8 c) {
   for (int i = 0; i < 32; ++i) bytes[3 * i] = c.r, bytes[3 * i + 1] = c.g, bytes[3 * i + 2] = c.b;
 }
 
+// Every copy has a constant size, so each compiles to a few vector moves instead of a call: the
+// tail is written as two overlapping copies whose source offsets equal their destination offsets,
+// which keeps the RGB phase (run.bytes[i] is the colour's byte i % 3).
 void Raster::solid_span(std::uint8_t* row, int x0, int x1, const SolidRun& run) {
   if (x1 < x0) return;
   std::uint8_t* d = row + 3 * x0;
   std::size_t n = 3 * static_cast<std::size_t>(x1 - x0 + 1);
-  for (; n >= sizeof run.bytes; n -= sizeof run.bytes, d += sizeof run.bytes) std::memcpy(d, run.bytes, sizeof run.bytes);
-  std::memcpy(d, run.bytes, n);
+  for (; n > sizeof run.bytes; n -= sizeof run.bytes, d += sizeof run.bytes) std::memcpy(d, run.bytes, sizeof run.bytes);
+  const std::uint8_t* s = run.bytes;
+  auto two = [&](auto size) {  // size <= n <= 2 * size
+    std::memcpy(d, s, size);
+    std::memcpy(d + n - size, s + n - size, size);
+  };
+  if (n >= 64) {
+    std::memcpy(d, s, 32);
+    two(std::integral_constant<std::size_t, 32>{});  // [0, 32) and [n - 32, n) around [32, 64)
+    std::memcpy(d + 32, s + 32, 32);
+  } else if (n >= 32) {
+    two(std::integral_constant<std::size_t, 32>{});
+  } else if (n >= 16) {
+    two(std::integral_constant<std::size_t, 16>{});
+  } else if (n >= 8) {
+    two(std::integral_constant<std::size_t, 8>{});
+  } else if (n >= 4) {
+    two(std::integral_constant<std::size_t, 4>{});
+  } else {
+    d[0] = s[0], d[1] = s[1], d[2] = s[2];  // one pixel
+  }
 }
 
 void Raster::blit(const cv::Mat& src, int x, int y) {
@@ -79,7 +105,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
   }
   if (area2 == 0 || !std::isfinite(area2)) return;
-  if (xmax < -1 || ymax < -1 || xmin > w_ + 1 || ymin > h_ + 1) return;
+  if (xmax < -1 || ymax < -1 || xmin > w_ + 1 || ymin > y_end_ + 1) return;
   const double orient = area2 > 0 ? 1.0 : -1.0;
 
   Edge edges[8];
@@ -117,7 +143,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
   }
 
   const int y0 = std::max(0, static_cast<int>(std::floor(ymin)));
-  const int y1 = std::min(h_ - 1, static_cast<int>(std::ceil(ymax)) - 1);
+  const int y1 = std::min(y_end_ - 1, static_cast<int>(std::ceil(ymax)) - 1);
   const int bx0 = std::max(0, static_cast<int>(std::floor(xmin)));
   const int bx1 = std::min(w_ - 1, static_cast<int>(std::ceil(xmax)) - 1);
   const int kBig = std::numeric_limits<int>::max() / 2;
@@ -183,13 +209,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
         const Edge& e = *pp.e;
         cov *= e.cover(e.a * xc + e.b * yc + e.c);
       }
-      if (cov <= 0) return;
-      std::uint8_t* px = row + 3 * xi;
-      if (cov >= 1) {
-        px[0] = color.r, px[1] = color.g, px[2] = color.b;
-      } else {
-        blend(px, color, cov);
-      }
+      if (cov > 0) blend(row + 3 * xi, color, cov);  // full coverage blends to the colour exactly
     };
     const int fa = std::max(lo_full, lo_any), fb = std::min(hi_full, hi_any);
     if (row_factor < 1.0 || fa > fb) {

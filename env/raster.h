@@ -25,6 +25,9 @@ class Raster {
  public:
   explicit Raster(cv::Mat& image);  // CV_8UC3, channels in RGB order
 
+  // Drawing (clear and fill_convex) touches only rows [0, y_end) until the limit is changed: the
+  // world under the opaque indicator bar need not be drawn.
+  void clip_rows(int y_end);
   void clear(Rgb8 c);
   // v: n <= 8 vertices of a convex polygon in pixel coordinates (pixel (i, j) covers [i,i+1)x[j,j+1)),
   // either winding. Bit k of hard_edges makes edge v[k] -> v[k+1] hard.
@@ -45,6 +48,7 @@ class Raster {
 
   cv::Mat& img_;
   int w_, h_;
+  int y_end_;
 };
 
 // Fraction of a unit pixel square on the inside of a line at signed distance d from its centre, for

@@ -1,5 +1,6 @@
 #include "env/render.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -43,8 +44,9 @@ void hud_rect(Raster& r, double sx, double sy, double x0, double y0, double x1, 
 
 }  // namespace
 
-std::vector<RoadPoly> build_road_polys(const Track& track, const std::vector<Tile>& tiles) {
-  std::vector<RoadPoly> out;
+RoadMesh build_road_mesh(const Track& track, const std::vector<Tile>& tiles) {
+  RoadMesh mesh;
+  std::vector<RoadPoly>& out = mesh.polys;
   out.reserve(track.size() * 2);
   auto add = [&](const Quad& q, const Rgb* color, bool kerb) {
     Vec2d c{0, 0};
@@ -57,7 +59,22 @@ std::vector<RoadPoly> build_road_polys(const Track& track, const std::vector<Til
     add(tile_quad(track, i), &tiles[i].color, false);
     if (track.border[i]) add(kerb_quad(track, i), i % 2 == 0 ? &kKerbWhiteF : &kKerbRedF, true);
   }
-  return out;
+  // Runs of 16: a visible run costs 16 polygon tests, and ~30 runs span a track.
+  constexpr std::size_t kRun = 16;
+  for (std::size_t b = 0; b < out.size(); b += kRun) {
+    RoadMesh::Run run{b, std::min(out.size(), b + kRun), {0, 0}, 0};
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (std::size_t i = run.begin; i < run.end; ++i) {
+      x0 = std::min(x0, out[i].centre.x), x1 = std::max(x1, out[i].centre.x);
+      y0 = std::min(y0, out[i].centre.y), y1 = std::max(y1, out[i].centre.y);
+    }
+    run.centre = {(x0 + x1) / 2, (y0 + y1) / 2};
+    for (std::size_t i = run.begin; i < run.end; ++i)
+      run.radius = std::max(run.radius, std::hypot(out[i].centre.x - run.centre.x, out[i].centre.y - run.centre.y) +
+                                            out[i].radius);
+    mesh.runs.push_back(run);
+  }
+  return mesh;
 }
 
 // The score is pygame's FreeSans Bold 42 px, centred at (60, 750) on the 1000x800 surface. FreeSans
@@ -106,10 +123,16 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   const double zoom = 0.1 * kScale * std::max(1 - s.t, 0.0) + kZoom * kScale * std::min(s.t, 1.0);
   const double angle = -s.hull.angle;
   const Camera cam{zoom, std::cos(angle), std::sin(angle), s.hull.x, s.hull.y, sx, sy};
+  // The indicator bar's black rectangle covers every pixel at or below its top edge fully, and is drawn
+  // after the world, so the world is drawn only above it. (A row whose coverage rounds to full gets the
+  // bar's colour exactly, so the bound may sit a hair below the exact top.)
+  const double W = kWindowW, H = kWindowH, su = W / 40.0, h = H / 40.0;
+  const int world_rows = std::clamp(static_cast<int>(std::ceil((H - 5 * h) * sy - 1e-6)), 0, out.rows);
+  r.clip_rows(world_rows);
 
   // The world-space bounding box of what the image shows.
   double vx0 = 1e300, vx1 = -1e300, vy0 = 1e300, vy1 = -1e300;
-  for (const Pt corner : {Pt{0, 0}, Pt{double(out.cols), 0}, Pt{0, double(out.rows)}, Pt{double(out.cols), double(out.rows)}}) {
+  for (const Pt corner : {Pt{0, 0}, Pt{double(out.cols), 0}, Pt{0, double(world_rows)}, Pt{double(out.cols), double(world_rows)}}) {
     const Vec2d w = cam.unmap(corner.x, corner.y);
     vx0 = std::min(vx0, w.x), vx1 = std::max(vx1, w.x), vy0 = std::min(vy0, w.y), vy1 = std::max(vy1, w.y);
   }
@@ -133,7 +156,7 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   auto visible = [&](double wx, double wy, double radius) {
     const Pt c = cam.map(wx, wy);
     const double m = radius * px_per_unit + 1;
-    return c.x > -m && c.y > -m && c.x < out.cols + m && c.y < out.rows + m;
+    return c.x > -m && c.y > -m && c.x < out.cols + m && c.y < world_rows + m;
   };
   // An output-space margin of m pixels is at most m * world_per_px world units in any direction.
   const double world_per_px = std::sqrt(1 / (sx * sx) + 1 / (sy * sy)) / zoom;
@@ -153,16 +176,23 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
       r.fill_convex(q, 4, grass);
     }
   }
+  auto near = [&](const Vec2d& c, double radius) {
+    const double m = margin(radius);
+    return near_x(c.x, m) && near_y(c.y, m) && visible(c.x, c.y, radius);
+  };
   if (s.road) {
-    for (const RoadPoly& p : *s.road) {
-      const double m = margin(p.radius);
-      if (!near_x(p.centre.x, m) || !near_y(p.centre.y, m) || !visible(p.centre.x, p.centre.y, p.radius)) continue;
-      const Pt q[4] = {cam.map(p.quad[0].x, p.quad[0].y), cam.map(p.quad[1].x, p.quad[1].y),
-                       cam.map(p.quad[2].x, p.quad[2].y), cam.map(p.quad[3].x, p.quad[3].y)};
-      // Seams between consecutive tiles (edges 0 and 2) are hard so the strip has no cracks;
-      // a kerb's inner edge (3) lies on the road's edge and is hard too.
-      const unsigned hard = p.kerb ? 0b1101u : 0b0101u;
-      r.fill_convex(q, 4, to8(*p.color), hard);
+    for (const RoadMesh::Run& run : s.road->runs) {
+      if (!near(run.centre, run.radius)) continue;
+      for (std::size_t i = run.begin; i < run.end; ++i) {
+        const RoadPoly& p = s.road->polys[i];
+        if (!near(p.centre, p.radius)) continue;
+        const Pt q[4] = {cam.map(p.quad[0].x, p.quad[0].y), cam.map(p.quad[1].x, p.quad[1].y),
+                         cam.map(p.quad[2].x, p.quad[2].y), cam.map(p.quad[3].x, p.quad[3].y)};
+        // Seams between consecutive tiles (edges 0 and 2) are hard so the strip has no cracks;
+        // a kerb's inner edge (3) lies on the road's edge and is hard too.
+        const unsigned hard = p.kerb ? 0b1101u : 0b0101u;
+        r.fill_convex(q, 4, to8(*p.color), hard);
+      }
     }
   }
 
@@ -180,8 +210,14 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   }
 
   // Car: wheels first, hull on top, as Gymnasium's drawlist.
-  auto body_poly = [&](const BodyPose& b, const Pt* local, int n, Rgb8 c) {
-    const double cb = std::cos(b.angle), sb = std::sin(b.angle);
+  struct Frame {  // a body's pose with its rotation's cosine and sine, taken once per body
+    const BodyPose& b;
+    double cb, sb;
+    explicit Frame(const BodyPose& pose) : b(pose), cb(std::cos(pose.angle)), sb(std::sin(pose.angle)) {}
+  };
+  auto body_poly = [&](const Frame& f, const Pt* local, int n, Rgb8 c) {
+    const BodyPose& b = f.b;
+    const double cb = f.cb, sb = f.sb;
     Pt q[8];
     for (int i = 0; i < n; ++i) {
       const double wx = b.x + cb * local[i].x - sb * local[i].y;
@@ -193,7 +229,8 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   const double hw = kWheelW * kSize, hr = kWheelR * kSize;
   for (int k = 0; k < 4; ++k) {
     const Pt box[4] = {{-hw, +hr}, {+hw, +hr}, {+hw, -hr}, {-hw, -hr}};
-    body_poly(s.wheels[k], box, 4, kWheelColor);
+    const Frame wheel(s.wheels[k]);
+    body_poly(wheel, box, 4, kWheelColor);
     const double a1 = s.wheel_phase[k], a2 = s.wheel_phase[k] + 1.2;
     const double s1 = std::sin(a1), s2 = std::sin(a2);
     double c1 = std::cos(a1), c2 = std::cos(a2);
@@ -201,16 +238,17 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
     if (s1 > 0) c1 = np_sign(c1);
     if (s2 > 0) c2 = np_sign(c2);
     const Pt stripe[4] = {{-hw, hr * c1}, {+hw, hr * c1}, {+hw, hr * c2}, {-hw, hr * c2}};
-    body_poly(s.wheels[k], stripe, 4, kWheelStripe);
+    body_poly(wheel, stripe, 4, kWheelStripe);
   }
+  const Frame hull(s.hull);
   for (const auto& poly : Car::hull_polygons()) {
     Pt local[8];
     for (std::size_t i = 0; i < poly.size(); ++i) local[i] = {poly[i].x, poly[i].y};
-    body_poly(s.hull, local, static_cast<int>(poly.size()), kHullColor);
+    body_poly(hull, local, static_cast<int>(poly.size()), kHullColor);
   }
 
   // Indicator bar, in flipped surface coordinates (W = 1000, H = 800, s = 25, h = 20).
-  const double W = kWindowW, H = kWindowH, su = W / 40.0, h = H / 40.0;
+  r.clip_rows(out.rows);
   hud_rect(r, sx, sy, 0, H - 5 * h, W, H, {0, 0, 0});
   auto vertical = [&](double place, double val, Rgb8 c) {
     const double ya = H - (h + h * val), yb = H - h;

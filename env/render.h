@@ -25,6 +25,18 @@ struct RoadPoly {
   double radius;
 };
 
+// The road's polygons in Gymnasium's road_poly order, and bounding circles over runs of consecutive
+// polygons, so a frame tests a few dozen runs instead of every polygon for visibility.
+struct RoadMesh {
+  struct Run {
+    std::size_t begin, end;  // polys[begin, end)
+    Vec2d centre;
+    double radius;  // encloses every polygon of the run
+  };
+  std::vector<RoadPoly> polys;
+  std::vector<Run> runs;
+};
+
 struct BodyPose {
   double x = 0, y = 0, angle = 0;
 };
@@ -32,7 +44,7 @@ struct BodyPose {
 struct Scene {
   double t = 0;  // seconds since reset: drives the zoom
   Rgb bg_color = kBgColor, grass_color = kGrassColor;
-  const std::vector<RoadPoly>* road = nullptr;
+  const RoadMesh* road = nullptr;
   BodyPose hull;
   std::array<BodyPose, 4> wheels{};
   std::array<double, 4> wheel_phase{}, wheel_omega{};
@@ -42,7 +54,7 @@ struct Scene {
 };
 
 // Road polygons of a track in Gymnasium's road_poly order (tile i, then its kerb).
-std::vector<RoadPoly> build_road_polys(const Track& track, const std::vector<Tile>& tiles);
+RoadMesh build_road_mesh(const Track& track, const std::vector<Tile>& tiles);
 
 class Renderer {
  public:

@@ -83,6 +83,39 @@ TEST(Raster, ClipsToTheImage) {
   EXPECT_EQ(cv::countNonZero(img.reshape(1) == 9), 8 * 8 * 3);
 }
 
+TEST(Raster, ClipRowsLeavesTheRowsBelowUntouched) {
+  cv::Mat img(10, 6, CV_8UC3, cv::Scalar(7, 7, 7));
+  Raster r(img);
+  r.clip_rows(4);
+  r.clear({1, 2, 3});
+  const Pt q[4] = {{-5, -5}, {20, -5}, {20, 20}, {-5, 20}};
+  r.fill_convex(q, 4, {9, 9, 9});
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 6; ++x)
+      ASSERT_EQ(img.at<cv::Vec3b>(y, x), y < 4 ? cv::Vec3b(9, 9, 9) : cv::Vec3b(7, 7, 7)) << x << "," << y;
+  r.clip_rows(10);  // lifted again: the whole image
+  r.fill_convex(q, 4, {5, 5, 5});
+  EXPECT_EQ(cv::countNonZero(img.reshape(1) == 5), 10 * 6 * 3);
+}
+
+// Spans of every length from 1 to 70 pixels, at every start: exactly the span's pixels change, each
+// to the colour in RGB order (the span writer copies in fixed-size, overlapping pieces).
+TEST(Raster, SolidSpansOfEveryLengthWriteExactlyTheirPixels) {
+  for (int x0 = 0; x0 < 4; ++x0)
+    for (int len = 1; len <= 70; ++len) {
+      cv::Mat img(1, 80, CV_8UC3, cv::Scalar(0, 0, 0));
+      Raster r(img);
+      // An axis-aligned rectangle on pixel boundaries is one solid span.
+      const Pt q[4] = {{double(x0), 0}, {double(x0 + len), 0}, {double(x0 + len), 1}, {double(x0), 1}};
+      r.fill_convex(q, 4, {10, 20, 30});
+      for (int x = 0; x < 80; ++x) {
+        const bool in = x >= x0 && x < x0 + len;
+        ASSERT_EQ(img.at<cv::Vec3b>(0, x), in ? cv::Vec3b(10, 20, 30) : cv::Vec3b(0, 0, 0))
+            << "start " << x0 << " length " << len << " pixel " << x;
+      }
+    }
+}
+
 namespace {
 // Exact-enough coverage by supersampling: the fraction of a 32x32 grid of sample points of the
 // pixel inside the convex polygon (either winding).

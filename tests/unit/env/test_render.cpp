@@ -6,6 +6,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "env/car_racing.h"
+#include "env/render.h"
+#include "env/numpy_rng.h"
+#include "env/track.h"
 #include "vectors.h"
 
 using namespace kerb::env;
@@ -55,4 +58,26 @@ TEST(Render, VideoFrameIs600x400) {
   cv::Mat small;
   cv::resize(f, small, cv::Size(96, 96), 0, 0, cv::INTER_AREA);
   EXPECT_LT(kerb::test::mean_abs_diff(small, env.observation()), 6.0);
+}
+
+// Visibility is tested per run of polygons first; a run's circle must enclose each of its polygons'
+// circles, or a visible tile could be culled with its run.
+TEST(Render, RoadRunsEncloseTheirPolygonsInOrder) {
+  NumpyRng rng(0);
+  const Track t = generate_track(rng);
+  std::vector<Tile> tiles(t.size());
+  const RoadMesh mesh = build_road_mesh(t, tiles);
+  ASSERT_FALSE(mesh.runs.empty());
+  std::size_t next = 0;
+  for (const RoadMesh::Run& run : mesh.runs) {
+    EXPECT_EQ(run.begin, next);
+    ASSERT_LT(run.begin, run.end);
+    next = run.end;
+    for (std::size_t i = run.begin; i < run.end; ++i) {
+      const RoadPoly& p = mesh.polys[i];
+      EXPECT_LE(std::hypot(p.centre.x - run.centre.x, p.centre.y - run.centre.y) + p.radius, run.radius + 1e-9);
+      for (const Vec2d& v : p.quad) EXPECT_LE(std::hypot(v.x - p.centre.x, v.y - p.centre.y), p.radius + 1e-9);
+    }
+  }
+  EXPECT_EQ(next, mesh.polys.size());
 }
