@@ -10,7 +10,8 @@ namespace kerb::env {
 namespace {
 
 struct Edge {
-  // d(x, y) = a x + b y + c >= 0 inside, |(a, b)| = 1.
+  // Soft edges: d(x, y) = a x + b y + c >= 0 inside, |(a, b)| = 1. Hard edges keep (a, b) unnormalised
+  // (only their signs are read) and no c.
   double a, b, c;
   int row0, row1;    // rows where the edge bounds the span (its vertical extent, widened)
   PixelCoverage cover;
@@ -46,12 +47,15 @@ Raster::Raster(cv::Mat& image) : img_(image), w_(image.cols), h_(image.rows), y_
 
 void Raster::clip_rows(int y_end) { y_end_ = std::clamp(y_end, 0, h_); }
 
-void Raster::clear(Rgb8 c) {
-  if (y_end_ == 0) return;
+void Raster::clear(Rgb8 c) { fill_rows(0, y_end_, c); }
+
+void Raster::fill_rows(int y0, int y1, Rgb8 c) {
+  y0 = std::max(y0, 0), y1 = std::min(y1, y_end_);
+  if (y0 >= y1) return;
   const SolidRun run(c);
-  std::uint8_t* first = img_.ptr<std::uint8_t>(0);
+  std::uint8_t* first = img_.ptr<std::uint8_t>(y0);
   solid_span(first, 0, w_ - 1, run);
-  for (int y = 1; y < y_end_; ++y) std::memcpy(img_.ptr<std::uint8_t>(y), first, 3 * static_cast<std::size_t>(w_));
+  for (int y = y0 + 1; y < y1; ++y) std::memcpy(img_.ptr<std::uint8_t>(y), first, 3 * static_cast<std::size_t>(w_));
 }
 
 Raster::SolidRun::SolidRun(Rgb8 c) {
@@ -90,8 +94,11 @@ void Raster::solid_span(std::uint8_t* row, int x0, int x1, const SolidRun& run) 
 
 void Raster::blit(const cv::Mat& src, int x, int y) {
   const cv::Rect dst_rect = cv::Rect(x, y, src.cols, src.rows) & cv::Rect(0, 0, w_, h_);
-  if (dst_rect.empty()) return;
-  src(cv::Rect(dst_rect.x - x, dst_rect.y - y, dst_rect.width, dst_rect.height)).copyTo(img_(dst_rect));
+  if (dst_rect.empty() || src.type() != CV_8UC3) return;
+  const std::size_t bytes = 3 * static_cast<std::size_t>(dst_rect.width);
+  for (int r = 0; r < dst_rect.height; ++r)
+    std::memcpy(img_.ptr<std::uint8_t>(dst_rect.y + r, dst_rect.x),
+                src.ptr<std::uint8_t>(dst_rect.y - y + r, dst_rect.x - x), bytes);
 }
 
 void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
@@ -114,32 +121,38 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     const Pt& p = v[i];
     const Pt& q = v[(i + 1) % n];
     const double dx = q.x - p.x, dy = q.y - p.y;
-    const double len = std::sqrt(dx * dx + dy * dy);
-    if (len < 1e-12) continue;
+    const double len2 = dx * dx + dy * dy;
+    if (len2 < 1e-24) continue;
     Edge& e = edges[ne++];
-    e.a = -dy / len * orient;
-    e.b = dx / len * orient;
-    e.c = -(e.a * p.x + e.b * p.y);
     e.hard = (hard_edges >> i) & 1u;
-    e.flat = std::abs(e.a) < 1e-9;
-    if (!e.hard) e.cover = PixelCoverage(std::min(std::abs(e.a), std::abs(e.b)), std::max(std::abs(e.a), std::abs(e.b)));
-    const double w = e.hard ? 0.0 : e.cover.w;
-    if (!e.flat) {
-      // Any coverage: a xc + b yc + c > -w; full coverage: >= w; xc = xi + 0.5.
-      const double inv_a = 1.0 / e.a;
-      e.any0 = (-w - e.c) * inv_a - 0.5;
-      e.full0 = (w - e.c) * inv_a - 0.5;
-      e.slope = -e.b * inv_a;
-    }
     // On a row of a convex polygon only the edges crossing it bound the span; edges more than a
     // couple of pixels away vertically are implied by them (up to slivers thinner than a pixel).
     // Clamped to the image's rows, so the int conversion cannot overflow.
     e.row0 = static_cast<int>(std::floor(std::clamp(std::min(p.y, q.y), -8.0, h_ + 8.0))) - 3;
     e.row1 = static_cast<int>(std::ceil(std::clamp(std::max(p.y, q.y), -8.0, h_ + 8.0))) + 2;
-    const bool p_first = p.y < q.y || (p.y == q.y && p.x < q.x);
-    e.p = p_first ? p : q;
-    e.q = p_first ? q : p;
-    e.dxdy = e.p.y == e.q.y ? 0.0 : (e.q.x - e.p.x) / (e.q.y - e.p.y);
+    if (e.hard) {
+      // Only the inward normal's signs are used: no square root, no coverage.
+      e.a = -dy * orient;
+      e.b = dx * orient;
+      const bool p_first = p.y < q.y || (p.y == q.y && p.x < q.x);
+      e.p = p_first ? p : q;
+      e.q = p_first ? q : p;
+      e.dxdy = e.p.y == e.q.y ? 0.0 : (e.q.x - e.p.x) / (e.q.y - e.p.y);
+      continue;
+    }
+    const double inv_len = orient / std::sqrt(len2);
+    e.a = -dy * inv_len;
+    e.b = dx * inv_len;
+    e.c = -(e.a * p.x + e.b * p.y);
+    e.flat = std::abs(e.a) < 1e-9;
+    e.cover = PixelCoverage(std::min(std::abs(e.a), std::abs(e.b)), std::max(std::abs(e.a), std::abs(e.b)));
+    if (!e.flat) {
+      // Any coverage: a xc + b yc + c > -w; full coverage: >= w; xc = xi + 0.5.
+      const double inv_a = 1.0 / e.a, w = e.cover.w;
+      e.any0 = (-w - e.c) * inv_a - 0.5;
+      e.full0 = (w - e.c) * inv_a - 0.5;
+      e.slope = -e.b * inv_a;
+    }
   }
 
   const int y0 = std::max(0, static_cast<int>(std::floor(ymin)));
@@ -148,7 +161,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
   const int bx1 = std::min(w_ - 1, static_cast<int>(std::ceil(xmax)) - 1);
   const int kBig = std::numeric_limits<int>::max() / 2;
   const SolidRun run(color);
-  auto clampi = [&](double f) { return f < -kBig ? -kBig : (f > kBig ? kBig : static_cast<int>(f)); };
+  auto clampi = [&](double f) { return static_cast<int>(std::clamp(f, double(-kBig), double(kBig))); };
   for (int yi = y0; yi <= y1; ++yi) {
     const double yc = yi + 0.5;
     double row_factor = 1.0;

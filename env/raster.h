@@ -29,10 +29,12 @@ class Raster {
   // world under the opaque indicator bar need not be drawn.
   void clip_rows(int y_end);
   void clear(Rgb8 c);
+  // Rows [y0, y1) in full, within the row limit.
+  void fill_rows(int y0, int y1, Rgb8 c);
   // v: n <= 8 vertices of a convex polygon in pixel coordinates (pixel (i, j) covers [i,i+1)x[j,j+1)),
   // either winding. Bit k of hard_edges makes edge v[k] -> v[k+1] hard.
   void fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges = 0);
-  // Copies src (same type) into the rectangle at (x, y), clipped to the image.
+  // Copies src (same type) into the rectangle at (x, y), clipped to the image (not to the row limit).
   void blit(const cv::Mat& src, int x, int y);
 
   int width() const { return w_; }

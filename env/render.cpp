@@ -127,7 +127,8 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   // after the world, so the world is drawn only above it. (A row whose coverage rounds to full gets the
   // bar's colour exactly, so the bound may sit a hair below the exact top.)
   const double W = kWindowW, H = kWindowH, su = W / 40.0, h = H / 40.0;
-  const int world_rows = std::clamp(static_cast<int>(std::ceil((H - 5 * h) * sy - 1e-6)), 0, out.rows);
+  const double bar_top = (H - 5 * h) * sy;
+  const int world_rows = std::clamp(static_cast<int>(std::ceil(bar_top - 1e-6)), 0, out.rows);
   r.clip_rows(world_rows);
 
   // The world-space bounding box of what the image shows.
@@ -249,7 +250,11 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
 
   // Indicator bar, in flipped surface coordinates (W = 1000, H = 800, s = 25, h = 20).
   r.clip_rows(out.rows);
-  hud_rect(r, sx, sy, 0, H - 5 * h, W, H, {0, 0, 0});
+  if (std::abs(bar_top - world_rows) < 1e-6) {
+    r.fill_rows(world_rows, out.rows, {0, 0, 0});  // the bar starts on a row boundary: whole rows
+  } else {
+    hud_rect(r, sx, sy, 0, H - 5 * h, W, H, {0, 0, 0});
+  }
   auto vertical = [&](double place, double val, Rgb8 c) {
     const double ya = H - (h + h * val), yb = H - h;
     hud_rect(r, sx, sy, place * su, std::min(ya, yb), (place + 1) * su, std::max(ya, yb), c);
@@ -266,9 +271,17 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
   if (std::abs(s.steer_joint_angle) > 1e-4) horizontal(20, -10.0 * s.steer_joint_angle, {0, 255, 0});
   if (std::abs(s.hull_angular_velocity) > 1e-4) horizontal(30, -0.8 * s.hull_angular_velocity, {255, 0, 0});
 
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%04.0f", s.reward);
-  draw_score(buf, out);
+  // "%04.0f" rounds to the nearest integer, so every reward strictly within half a point of the
+  // same non-zero integer prints the same: format only when the reward leaves that interval (around
+  // zero the sign shows, as "-000", so no interval is kept there).
+  if (!(s.reward > score_lo_ && s.reward < score_hi_)) {
+    std::snprintf(score_buf_, sizeof score_buf_, "%04.0f", s.reward);
+    const double k = std::nearbyint(s.reward);
+    const bool keep = std::isfinite(k) && k != 0;
+    score_lo_ = keep ? k - 0.5 : 1.0;
+    score_hi_ = keep ? k + 0.5 : 0.0;
+  }
+  draw_score(score_buf_, out);
 }
 
 }  // namespace kerb::env

@@ -72,6 +72,8 @@ class Renderer {
   std::vector<Glyph> glyphs_;
   cv::Mat hi_res_, score_;
   std::string score_text_;  // what score_ shows
+  char score_buf_[32] = "";  // the formatted reward, valid for rewards in (score_lo_, score_hi_)
+  double score_lo_ = 1, score_hi_ = 0;
 };
 
 }  // namespace kerb::env
