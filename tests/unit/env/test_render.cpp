@@ -81,3 +81,19 @@ TEST(Render, RoadRunsEncloseTheirPolygonsInOrder) {
   }
   EXPECT_EQ(next, mesh.polys.size());
 }
+
+// The score is formatted only when the reward leaves the interval that prints the same: a renderer
+// that has drawn every earlier reward must draw each one as a fresh renderer does.
+TEST(Render, CachedScoreMatchesAFreshRenderer) {
+  Renderer cached;
+  Scene s;
+  s.t = 2;  // zoomed in fully; no road, no car motion needed
+  for (double r : {0.0, 0.3, -0.3, -0.49, -0.51, -1.49, -1.51, 0.49, 0.51, 1.49, 1.5, 2.5, 3.49, 999.6, 1000.4,
+                   -100.2, 12.51, 12.49, 12.5000001, 0.0}) {
+    s.reward = r;
+    cv::Mat a(96, 96, CV_8UC3), b(96, 96, CV_8UC3);
+    cached.draw(s, a, false);
+    Renderer().draw(s, b, false);
+    ASSERT_EQ(cv::countNonZero(a.reshape(1) != b.reshape(1)), 0) << "reward " << r;
+  }
+}
