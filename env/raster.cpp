@@ -32,14 +32,20 @@ struct Partial {
   const Edge* e;
 };
 
-// Coverage in 1/256ths, rounded: within half a level of the exact blend, at integer cost. At 256
-// the result is c exactly (the shift floors (c - px) * 256 + 128 to c - px).
-inline void blend(std::uint8_t* px, Rgb8 c, double cov) {
-  const int w = static_cast<int>(cov * 256 + 0.5);
-  px[0] = static_cast<std::uint8_t>(px[0] + (((c.r - px[0]) * w + 128) >> 8));
-  px[1] = static_cast<std::uint8_t>(px[1] + (((c.g - px[1]) * w + 128) >> 8));
-  px[2] = static_cast<std::uint8_t>(px[2] + (((c.b - px[2]) * w + 128) >> 8));
-}
+// Coverage in 1/256ths, rounded: within half a level of the exact blend, at integer cost. The three
+// channels share one 64-bit word, a 16-bit field each: (c w + px (256 - w) + 128) >> 8 never exceeds
+// 255 in a field, and equals px + ((c - px) w + 128) >> 8 (px 256 divides by 256 exactly), so at
+// w = 256 the result is c exactly.
+struct Blender {
+  explicit Blender(Rgb8 c) : c3(std::uint64_t{c.r} | std::uint64_t{c.g} << 16 | std::uint64_t{c.b} << 32) {}
+  void operator()(std::uint8_t* px, double cov) const {
+    const std::uint64_t w = static_cast<std::uint64_t>(cov * 256 + 0.5);
+    const std::uint64_t p3 = std::uint64_t{px[0]} | std::uint64_t{px[1]} << 16 | std::uint64_t{px[2]} << 32;
+    const std::uint64_t t = (c3 * w + p3 * (256 - w) + 0x0000008000800080ull) >> 8;
+    px[0] = static_cast<std::uint8_t>(t), px[1] = static_cast<std::uint8_t>(t >> 16), px[2] = static_cast<std::uint8_t>(t >> 32);
+  }
+  std::uint64_t c3;
+};
 
 }  // namespace
 
@@ -161,6 +167,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
   const int bx1 = std::min(w_ - 1, static_cast<int>(std::ceil(xmax)) - 1);
   const int kBig = std::numeric_limits<int>::max() / 2;
   const SolidRun run(color);
+  const Blender blend(color);
   auto clampi = [&](double f) { return static_cast<int>(std::clamp(f, double(-kBig), double(kBig))); };
   for (int yi = y0; yi <= y1; ++yi) {
     const double yc = yi + 0.5;
@@ -222,7 +229,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
         const Edge& e = *pp.e;
         cov *= e.cover(e.a * xc + e.b * yc + e.c);
       }
-      if (cov > 0) blend(row + 3 * xi, color, cov);  // full coverage blends to the colour exactly
+      if (cov > 0) blend(row + 3 * xi, cov);
     };
     const int fa = std::max(lo_full, lo_any), fb = std::min(hi_full, hi_any);
     if (row_factor < 1.0 || fa > fb) {
