@@ -59,9 +59,7 @@ void Raster::fill_rows(int y0, int y1, Rgb8 c) {
   y0 = std::max(y0, 0), y1 = std::min(y1, y_end_);
   if (y0 >= y1) return;
   const SolidRun run(c);
-  std::uint8_t* first = img_.ptr<std::uint8_t>(y0);
-  solid_span(first, 0, w_ - 1, run);
-  for (int y = y0 + 1; y < y1; ++y) std::memcpy(img_.ptr<std::uint8_t>(y), first, 3 * static_cast<std::size_t>(w_));
+  for (int y = y0; y < y1; ++y) solid_span(img_.ptr<std::uint8_t>(y), 0, w_ - 1, run);  // no memcpy call per row
 }
 
 Raster::SolidRun::SolidRun(Rgb8 c) {
