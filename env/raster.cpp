@@ -167,6 +167,10 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
   const SolidRun run(color);
   const Blender blend(color);
   auto clampi = [&](double f) { return static_cast<int>(std::clamp(f, double(-kBig), double(kBig))); };
+  // The row loop, compiled once for any edge list (kN = 0) and once for each quad the renderer draws
+  // in bulk (kN = 4 with hard-edge mask kHard: grass, road tiles, kerbs), where the per-edge kind
+  // tests unroll away.
+  auto rows = [&]<int kN, unsigned kHard>() {
   for (int yi = y0; yi <= y1; ++yi) {
     const double yc = yi + 0.5;
     double row_factor = 1.0;
@@ -175,10 +179,12 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     bool empty = false;
     Partial parts[8];
     int np = 0;
-    for (int k = 0; k < ne && !empty; ++k) {
+#pragma GCC unroll 8
+    for (int k = 0; k < (kN > 0 ? kN : ne); ++k) {
+      if (kN == 0 && empty) break;
       const Edge& e = edges[k];
       if (yi < e.row0 || yi > e.row1) continue;
-      if (e.hard) {
+      if (kN > 0 ? ((kHard >> k) & 1u) != 0 : e.hard) {
         if (e.p.y == e.q.y) {  // horizontal: the whole row is on one side
           const bool above = yc > e.p.y;
           if ((e.b > 0) != above) empty = true;
@@ -237,6 +243,13 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     for (int xi = lo_any; xi < fa; ++xi) edge_pixel(xi);
     solid_span(row, fa, fb, run);
     for (int xi = fb + 1; xi <= hi_any; ++xi) edge_pixel(xi);
+  }
+  };
+  switch (ne == 4 && n == 4 ? hard_edges & 0xFu : 0x10u) {  // edge k is v[k] -> v[k+1] only if none was dropped
+    case 0b0000u: rows.template operator()<4, 0b0000u>(); break;
+    case 0b0101u: rows.template operator()<4, 0b0101u>(); break;
+    case 0b1101u: rows.template operator()<4, 0b1101u>(); break;
+    default: rows.template operator()<0, 0u>(); break;
   }
 }
 
