@@ -1,7 +1,8 @@
 // carracing: check and use the CarRacing port from the shell.
 //   carracing track  --seed S                       the track as JSON
 //   carracing replay --seed S --actions A.csv --out OUT.csv [--discrete] [--frames DIR --frame-steps 0,10]
-//   carracing bench  [--steps N]                    steps/s, physics only and with a 96x96 frame
+//   carracing bench  [--steps N] [--repeat R]       steps/s, physics only and with a 96x96 frame
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -175,15 +176,20 @@ std::uint64_t fnv1a(const cv::Mat& img, std::uint64_t h) {
   return h;
 }
 
-int cmd_bench(int steps) {
+// One pass of the bench: the same seeds and driver every pass, so passes differ only in timing.
+struct BenchPass {
+  double physics_s = 0, render_s = 0, reset_s = 0;
+  int resets = 0;
+  std::uint64_t digest = 14695981039346656037ull;
+};
+
+BenchPass bench_pass(int steps) {
   using clock = std::chrono::steady_clock;
   ke::CarRacingConfig cfg;
   cfg.render_observation = false;
   ke::CarRacing env(cfg);
   std::uint64_t seed = 0;
-  double physics_s = 0, render_s = 0, reset_s = 0;
-  int resets = 0;
-  std::uint64_t digest = 14695981039346656037ull;
+  BenchPass b;
   auto t0 = clock::now();
   auto lap = [&](double& acc) {
     const auto t1 = clock::now();
@@ -191,33 +197,55 @@ int cmd_bench(int steps) {
     t0 = t1;
   };
   env.reset(seed++);
-  lap(reset_s);
-  ++resets;
+  lap(b.reset_s);
+  ++b.resets;
   for (int i = 0; i < steps; ++i) {
     const ke::Action a = ke::pure_pursuit_action(env);
     t0 = clock::now();
     const ke::StepResult r = env.step(a);
-    lap(physics_s);
+    lap(b.physics_s);
     env.render_observation();
-    lap(render_s);
-    digest = fnv1a(env.observation(), digest);
+    lap(b.render_s);
+    b.digest = fnv1a(env.observation(), b.digest);
     if (r.terminated || r.truncated) {
       env.reset(seed++);
-      lap(reset_s);
-      ++resets;
+      lap(b.reset_s);
+      ++b.resets;
     }
   }
-  const double phys_us = 1e6 * physics_s / steps, render_us = 1e6 * render_s / steps;
-  std::cout << fmt::format("carracing bench: {} steps, one core, pure-pursuit driver, seeds from 0 ({} resets)\n",
-                           steps, resets);
+  return b;
+}
+
+// Reports the fastest of `repeat` identical passes: on a shared machine interference only adds
+// time, and physics and frame are timed step by step in the same pass, so their ratio is taken in
+// one time window. Every pass's ratio is printed too.
+int cmd_bench(int steps, int repeat) {
+  std::vector<BenchPass> passes;
+  for (int k = 0; k < repeat; ++k) passes.push_back(bench_pass(steps));
+  const BenchPass& b = *std::min_element(passes.begin(), passes.end(), [](const BenchPass& x, const BenchPass& y) {
+    return x.physics_s + x.render_s < y.physics_s + y.render_s;
+  });
+  const double phys_us = 1e6 * b.physics_s / steps, render_us = 1e6 * b.render_s / steps;
+  std::cout << fmt::format("carracing bench: {} steps, one core, pure-pursuit driver, seeds from 0 ({} resets); "
+                           "fastest of {} passes\n",
+                           steps, b.resets, repeat);
   std::cout << fmt::format("  physics only          {:9.0f} steps/s  ({:6.1f} us/step)\n", 1e6 / phys_us, phys_us);
   std::cout << fmt::format("  96x96 frame alone                       ({:6.1f} us/frame)\n", render_us);
   std::cout << fmt::format("  physics + 96x96 frame {:9.0f} steps/s  ({:6.1f} us/step)\n", 1e6 / (phys_us + render_us),
                            phys_us + render_us);
   std::cout << fmt::format("  rendered step / physics step = {:.2f}\n", (phys_us + render_us) / phys_us);
-  std::cout << fmt::format("  reset (track + world + first step) {:.2f} ms\n", 1e3 * reset_s / resets);
+  std::string each;
+  for (const BenchPass& p : passes) each += fmt::format(" {:.2f}", (p.physics_s + p.render_s) / p.physics_s);
+  std::cout << "  ratio in each pass:" << each << "\n";
+  std::cout << fmt::format("  reset (track + world + first step) {:.2f} ms\n", 1e3 * b.reset_s / b.resets);
   // Same steps, same frames: a rendering change that claims to change no pixel must keep this.
-  std::cout << fmt::format("  frames digest (FNV-1a over every observation) {:016x}\n", digest);
+  std::cout << fmt::format("  frames digest (FNV-1a over every observation) {:016x}\n", b.digest);
+  for (const BenchPass& p : passes)
+    if (p.digest != b.digest) {
+      std::cerr << "carracing bench: passes drew different frames (digest " << std::hex << p.digest << " vs "
+                << b.digest << "): the env is not deterministic\n";
+      return 1;
+    }
   return 0;
 }
 
@@ -368,6 +396,8 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "steps/s: physics only, and physics + 96x96 frame");
   int steps = 20000;
   bench->add_option("--steps", steps, "steps per measurement")->check(CLI::PositiveNumber);
+  int repeat = 3;
+  bench->add_option("--repeat", repeat, "identical passes; the fastest is reported")->check(CLI::PositiveNumber);
 
   auto* play = app.add_subcommand("play", "drive with the arrow keys in a window (50 FPS)");
   std::string record;
@@ -396,7 +426,7 @@ int main(int argc, char** argv) {
   try {
     if (*track) return cmd_track(seed);
     if (*replay) return cmd_replay(seed, actions, discrete, out, frames, frame_steps, track_file);
-    if (*bench) return cmd_bench(steps);
+    if (*bench) return cmd_bench(steps, repeat);
     if (*play) return cmd_play(seed, record);
     if (*rec) return cmd_record(seed, video_out, max_steps);
     if (*sheet) return cmd_sheet(seed, sheet_out, sheet_steps);
