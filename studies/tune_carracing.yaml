@@ -2,6 +2,8 @@
 # 2 seeds x 300K agent steps (about 7 machine-hours at ~500 agent steps/s on one core), then the best
 # point and the base config on 3 fresh seeds. Subplex over the learning rate, Adam's betas and the
 # clip range; collapse-aware objective. Run: study tune tune_carracing
+# A point's two seeds train side by side, one core each (workers: 2): ~3.5 hours on a free 2-core
+# machine, resumable from trials.csv across sessions.
 name: tune_carracing
 base: {env: carracing, continuous: true, lr_schedule: constant, beta1: 0.9, beta2: 0.999}
 search:
@@ -19,7 +21,7 @@ seeds: [1, 2]
 fresh_seeds: [101, 102, 103]
 budget: 300000
 eval: {every: 50000, episodes: 5}
-workers: 1
+workers: 2
 threads: 1
 out: results/tune_carracing
 collapse: {smooth: 2, final_window: 2, threshold: 300, delta: 0.3, floor: 0}
