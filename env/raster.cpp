@@ -171,79 +171,79 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
   // in bulk (kN = 4 with hard-edge mask kHard: grass, road tiles, kerbs), where the per-edge kind
   // tests unroll away.
   auto rows = [&]<int kN, unsigned kHard>() {
-  for (int yi = y0; yi <= y1; ++yi) {
-    const double yc = yi + 0.5;
-    double row_factor = 1.0;
-    int lo_any = bx0, hi_any = bx1;   // pixels with any coverage
-    int lo_full = -kBig, hi_full = kBig;  // pixels covered fully by every non-horizontal edge
-    bool empty = false;
-    Partial parts[8];
-    int np = 0;
+    for (int yi = y0; yi <= y1; ++yi) {
+      const double yc = yi + 0.5;
+      double row_factor = 1.0;
+      int lo_any = bx0, hi_any = bx1;   // pixels with any coverage
+      int lo_full = -kBig, hi_full = kBig;  // pixels covered fully by every non-horizontal edge
+      bool empty = false;
+      Partial parts[8];
+      int np = 0;
 #pragma GCC unroll 8
-    for (int k = 0; k < (kN > 0 ? kN : ne); ++k) {
-      if (kN == 0 && empty) break;
-      const Edge& e = edges[k];
-      if (yi < e.row0 || yi > e.row1) continue;
-      if (kN > 0 ? ((kHard >> k) & 1u) != 0 : e.hard) {
-        if (e.p.y == e.q.y) {  // horizontal: the whole row is on one side
-          const bool above = yc > e.p.y;
-          if ((e.b > 0) != above) empty = true;
+      for (int k = 0; k < (kN > 0 ? kN : ne); ++k) {
+        if (kN == 0 && empty) break;
+        const Edge& e = edges[k];
+        if (yi < e.row0 || yi > e.row1) continue;
+        if (kN > 0 ? ((kHard >> k) & 1u) != 0 : e.hard) {
+          if (e.p.y == e.q.y) {  // horizontal: the whole row is on one side
+            const bool above = yc > e.p.y;
+            if ((e.b > 0) != above) empty = true;
+            continue;
+          }
+          const double xs = e.p.x + (yc - e.p.y) * e.dxdy;
+          const double kf = std::floor(xs - 0.5);
+          if (e.a > 0) {  // inside: xc > xs
+            const int lim = clampi(kf) + 1;
+            lo_any = std::max(lo_any, lim);
+            lo_full = std::max(lo_full, lim);
+          } else {  // inside: xc <= xs
+            const int lim = clampi(kf);
+            hi_any = std::min(hi_any, lim);
+            hi_full = std::min(hi_full, lim);
+          }
           continue;
         }
-        const double xs = e.p.x + (yc - e.p.y) * e.dxdy;
-        const double kf = std::floor(xs - 0.5);
-        if (e.a > 0) {  // inside: xc > xs
-          const int lim = clampi(kf) + 1;
-          lo_any = std::max(lo_any, lim);
-          lo_full = std::max(lo_full, lim);
-        } else {  // inside: xc <= xs
-          const int lim = clampi(kf);
-          hi_any = std::min(hi_any, lim);
-          hi_full = std::min(hi_full, lim);
+        if (e.flat) {
+          const double cov = e.cover(e.b * yc + e.c);
+          if (cov <= 0) empty = true;
+          row_factor *= cov;
+          continue;
         }
+        const double x_any = e.any0 + e.slope * yc, x_full = e.full0 + e.slope * yc;
+        if (e.a > 0) {
+          const int first = clampi(std::floor(x_any)), full = clampi(std::ceil(x_full));
+          lo_any = std::max(lo_any, first);
+          lo_full = std::max(lo_full, full);
+          parts[np++] = {first, full - 1, &e};
+        } else {
+          const int last = clampi(std::ceil(x_any)), full = clampi(std::floor(x_full));
+          hi_any = std::min(hi_any, last);
+          hi_full = std::min(hi_full, full);
+          parts[np++] = {full + 1, last, &e};
+        }
+      }
+      if (empty || lo_any > hi_any || row_factor <= 0) continue;
+      std::uint8_t* row = img_.ptr<std::uint8_t>(yi);
+      auto edge_pixel = [&](int xi) {
+        const double xc = xi + 0.5;
+        double cov = row_factor;
+        for (int k = 0; k < np; ++k) {
+          const Partial& pp = parts[k];
+          if (xi < pp.first || xi > pp.last) continue;
+          const Edge& e = *pp.e;
+          cov *= e.cover(e.a * xc + e.b * yc + e.c);
+        }
+        if (cov > 0) blend(row + 3 * xi, cov);
+      };
+      const int fa = std::max(lo_full, lo_any), fb = std::min(hi_full, hi_any);
+      if (row_factor < 1.0 || fa > fb) {
+        for (int xi = lo_any; xi <= hi_any; ++xi) edge_pixel(xi);
         continue;
       }
-      if (e.flat) {
-        const double cov = e.cover(e.b * yc + e.c);
-        if (cov <= 0) empty = true;
-        row_factor *= cov;
-        continue;
-      }
-      const double x_any = e.any0 + e.slope * yc, x_full = e.full0 + e.slope * yc;
-      if (e.a > 0) {
-        const int first = clampi(std::floor(x_any)), full = clampi(std::ceil(x_full));
-        lo_any = std::max(lo_any, first);
-        lo_full = std::max(lo_full, full);
-        parts[np++] = {first, full - 1, &e};
-      } else {
-        const int last = clampi(std::ceil(x_any)), full = clampi(std::floor(x_full));
-        hi_any = std::min(hi_any, last);
-        hi_full = std::min(hi_full, full);
-        parts[np++] = {full + 1, last, &e};
-      }
+      for (int xi = lo_any; xi < fa; ++xi) edge_pixel(xi);
+      solid_span(row, fa, fb, run);
+      for (int xi = fb + 1; xi <= hi_any; ++xi) edge_pixel(xi);
     }
-    if (empty || lo_any > hi_any || row_factor <= 0) continue;
-    std::uint8_t* row = img_.ptr<std::uint8_t>(yi);
-    auto edge_pixel = [&](int xi) {
-      const double xc = xi + 0.5;
-      double cov = row_factor;
-      for (int k = 0; k < np; ++k) {
-        const Partial& pp = parts[k];
-        if (xi < pp.first || xi > pp.last) continue;
-        const Edge& e = *pp.e;
-        cov *= e.cover(e.a * xc + e.b * yc + e.c);
-      }
-      if (cov > 0) blend(row + 3 * xi, cov);
-    };
-    const int fa = std::max(lo_full, lo_any), fb = std::min(hi_full, hi_any);
-    if (row_factor < 1.0 || fa > fb) {
-      for (int xi = lo_any; xi <= hi_any; ++xi) edge_pixel(xi);
-      continue;
-    }
-    for (int xi = lo_any; xi < fa; ++xi) edge_pixel(xi);
-    solid_span(row, fa, fb, run);
-    for (int xi = fb + 1; xi <= hi_any; ++xi) edge_pixel(xi);
-  }
   };
   switch (ne == 4 && n == 4 ? hard_edges & 0xFu : 0x10u) {  // edge k is v[k] -> v[k+1] only if none was dropped
     case 0b0000u: rows.template operator()<4, 0b0000u>(); break;
