@@ -38,8 +38,9 @@ struct Partial {
 // w = 256 the result is c exactly.
 struct Blender {
   explicit Blender(Rgb8 c) : c3(std::uint64_t{c.r} | std::uint64_t{c.g} << 16 | std::uint64_t{c.b} << 32) {}
-  void operator()(std::uint8_t* px, double cov) const {
-    const std::uint64_t w = static_cast<std::uint64_t>(cov * 256 + 0.5);
+  static std::uint64_t weight(double cov) { return static_cast<std::uint64_t>(cov * 256 + 0.5); }
+  void operator()(std::uint8_t* px, double cov) const { apply(px, weight(cov)); }
+  void apply(std::uint8_t* px, std::uint64_t w) const {
     const std::uint64_t p3 = std::uint64_t{px[0]} | std::uint64_t{px[1]} << 16 | std::uint64_t{px[2]} << 32;
     const std::uint64_t t = (c3 * w + p3 * (256 - w) + 0x0000008000800080ull) >> 8;
     px[0] = static_cast<std::uint8_t>(t), px[1] = static_cast<std::uint8_t>(t >> 16), px[2] = static_cast<std::uint8_t>(t >> 32);
@@ -105,7 +106,25 @@ void Raster::blit(const cv::Mat& src, int x, int y) {
                 src.ptr<std::uint8_t>(dst_rect.y - y + r, dst_rect.x - x), bytes);
 }
 
-void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
+void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) { convex(v, n, color, hard_edges, nullptr); }
+
+void Raster::record_convex(const Pt* v, int n, CoverageMask& mask, unsigned hard_edges) {
+  mask.pixels.clear();
+  mask.spans.clear();
+  mask.width = w_, mask.height = h_, mask.y_end = y_end_;
+  convex(v, n, {}, hard_edges, &mask);
+}
+
+bool Raster::fill_mask(const CoverageMask& mask, Rgb8 color) {
+  if (mask.width != w_ || mask.height != h_ || mask.y_end != y_end_) return false;
+  const SolidRun run(color);
+  const Blender blend(color);
+  for (const CoverageMask::Span& s : mask.spans) solid_span(img_.ptr<std::uint8_t>(s.y), s.x0, s.x1, run);
+  for (const CoverageMask::Pixel& p : mask.pixels) blend.apply(img_.ptr<std::uint8_t>(p.y) + 3 * p.x, p.w);
+  return true;
+}
+
+void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, CoverageMask* rec) {
   if (n < 3 || n > 8) return;
   double area2 = 0, xmin = v[0].x, xmax = v[0].x, ymin = v[0].y, ymax = v[0].y;
   for (int i = 0; i < n; ++i) {
@@ -132,8 +151,8 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
     // On a row of a convex polygon only the edges crossing it bound the span; edges more than a
     // couple of pixels away vertically are implied by them (up to slivers thinner than a pixel).
     // Clamped to the image's rows, so the int conversion cannot overflow.
-    e.row0 = static_cast<int>(std::floor(std::clamp(std::min(p.y, q.y), -8.0, h_ + 8.0))) - 3;
-    e.row1 = static_cast<int>(std::ceil(std::clamp(std::max(p.y, q.y), -8.0, h_ + 8.0))) + 2;
+    e.row0 = static_cast<int>(std::floor(std::clamp(std::min(p.y, q.y), -8.0, h_ + 8.0))) - 1;
+    e.row1 = static_cast<int>(std::ceil(std::clamp(std::max(p.y, q.y), -8.0, h_ + 8.0)));
     if (e.hard) {
       // Only the inward normal's signs are used: no square root, no coverage.
       e.a = -dy * orient;
@@ -170,7 +189,7 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
   // The row loop, compiled once for any edge list (kN = 0) and once for each quad the renderer draws
   // in bulk (kN = 4 with hard-edge mask kHard: grass, road tiles, kerbs), where the per-edge kind
   // tests unroll away.
-  auto rows = [&]<int kN, unsigned kHard>() {
+  auto rows = [&]<int kN, unsigned kHard, bool kRecord = false>() {
     for (int yi = y0; yi <= y1; ++yi) {
       const double yc = yi + 0.5;
       double row_factor = 1.0;
@@ -233,7 +252,13 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
           const Edge& e = *pp.e;
           cov *= e.cover(e.a * xc + e.b * yc + e.c);
         }
-        if (cov > 0) blend(row + 3 * xi, cov);
+        if (!(cov > 0)) return;
+        if constexpr (kRecord) {
+          rec->pixels.push_back({static_cast<std::uint16_t>(xi), static_cast<std::uint16_t>(yi),
+                                 static_cast<std::uint16_t>(Blender::weight(cov))});
+        } else {
+          blend(row + 3 * xi, cov);
+        }
       };
       const int fa = std::max(lo_full, lo_any), fb = std::min(hi_full, hi_any);
       if (row_factor < 1.0 || fa > fb) {
@@ -241,10 +266,18 @@ void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) {
         continue;
       }
       for (int xi = lo_any; xi < fa; ++xi) edge_pixel(xi);
-      solid_span(row, fa, fb, run);
+      if constexpr (kRecord) {
+        rec->spans.push_back({yi, fa, fb});
+      } else {
+        solid_span(row, fa, fb, run);
+      }
       for (int xi = fb + 1; xi <= hi_any; ++xi) edge_pixel(xi);
     }
   };
+  if (rec) {  // once per recorded shape: the generic loop serves
+    rows.template operator()<0, 0u, true>();
+    return;
+  }
   switch (ne == 4 && n == 4 ? hard_edges & 0xFu : 0x10u) {  // edge k is v[k] -> v[k+1] only if none was dropped
     case 0b0000u: rows.template operator()<4, 0b0000u>(); break;
     case 0b0101u: rows.template operator()<4, 0b0101u>(); break;

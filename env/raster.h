@@ -8,6 +8,7 @@
 // are for seams between adjacent polygons: two quads sharing a hard edge partition the pixels
 // exactly, so no background bleeds through the seam and nothing is covered twice.
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -19,6 +20,23 @@ struct Pt {
 
 struct Rgb8 {
   std::uint8_t r = 0, g = 0, b = 0;
+};
+
+// What one fill_convex call writes: each anti-aliased pixel with its coverage weight (0..256] and
+// the fully covered spans. A polygon that lands on the same pixels frame after frame (the car's
+// hull, which the camera follows) is recorded once and replayed over any background at the cost of
+// its blends alone, with the same result as drawing it. Valid for the image size and row limit it
+// was recorded at.
+struct CoverageMask {
+  struct Pixel {
+    std::uint16_t x, y, w;
+  };
+  struct Span {
+    int y, x0, x1;  // pixels [x0, x1] of row y
+  };
+  std::vector<Pixel> pixels;
+  std::vector<Span> spans;
+  int width = -1, height = -1, y_end = -1;
 };
 
 class Raster {
@@ -34,11 +52,17 @@ class Raster {
   // v: n <= 8 vertices of a convex polygon in pixel coordinates (pixel (i, j) covers [i,i+1)x[j,j+1)),
   // either winding. Bit k of hard_edges makes edge v[k] -> v[k+1] hard.
   void fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges = 0);
+  // mask := what fill_convex(v, n, any colour, hard_edges) would write on this image now.
+  void record_convex(const Pt* v, int n, CoverageMask& mask, unsigned hard_edges = 0);
+  // Draws a recorded polygon in colour c. A mask recorded on another image size or row limit draws
+  // nothing and returns false.
+  bool fill_mask(const CoverageMask& mask, Rgb8 color);
   // Copies src (same type) into the rectangle at (x, y), clipped to the image (not to the row limit).
   void blit(const cv::Mat& src, int x, int y);
 
   int width() const { return w_; }
   int height() const { return h_; }
+  int row_limit() const { return y_end_; }
 
  private:
   // 32 pixels of one colour (96 bytes: whole pixels and whole vector registers), copied span by span.
@@ -47,6 +71,8 @@ class Raster {
     alignas(32) std::uint8_t bytes[96];
   };
   void solid_span(std::uint8_t* row, int x0, int x1, const SolidRun& run);  // pixels [x0, x1]
+  // fill_convex, or with rec set, record_convex.
+  void convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, CoverageMask* rec);
 
   cv::Mat& img_;
   int w_, h_;

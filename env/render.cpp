@@ -24,8 +24,10 @@ struct Camera {
   double zoom, cos_a, sin_a, cx, cy, sx, sy;
   Pt map(double wx, double wy) const {
     const double dx = wx - cx, dy = wy - cy;
-    const double rx = dx * cos_a - dy * sin_a;
-    const double ry = dx * sin_a + dy * cos_a;
+    return view(dx * cos_a - dy * sin_a, dx * sin_a + dy * cos_a);
+  }
+  // A point given in the camera's own frame: centred on (cx, cy) and turned by the camera's angle.
+  Pt view(double rx, double ry) const {
     const double px = kWindowW / 2.0 + zoom * rx;
     const double py = kWindowH / 4.0 + zoom * ry;
     return {px * sx, (kWindowH - py) * sy};
@@ -114,6 +116,25 @@ void Renderer::draw_score(const std::string& text, cv::Mat& out) {
     score_text_ = text;
   }
   Raster(out).blit(score_, 0, static_cast<int>(std::lround(700 * sy)));
+}
+
+void Renderer::fill_cached(Raster& r, int slot, const Pt* q, int n, Rgb8 color) {
+  CachedShape* entry = nullptr;
+  for (CachedShape& c : shapes_)
+    if (c.slot == slot && c.mask.width == r.width() && c.mask.height == r.height()) entry = &c;
+  if (!entry) {
+    if (shapes_.size() >= 32) shapes_.clear();  // many image sizes in turn: start over
+    entry = &shapes_.emplace_back();
+    entry->slot = slot;
+  }
+  const bool same = entry->n == n && entry->mask.y_end == r.row_limit() &&
+                    std::equal(q, q + n, entry->v, [](const Pt& a, const Pt& b) { return a.x == b.x && a.y == b.y; });
+  if (!same) {
+    r.record_convex(q, n, entry->mask);
+    entry->n = n;
+    std::copy(q, q + n, entry->v);
+  }
+  r.fill_mask(entry->mask, color);
 }
 
 void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
@@ -241,11 +262,15 @@ void Renderer::draw(const Scene& s, cv::Mat& out, bool draw_particles) {
     const Pt stripe[4] = {{-hw, hr * c1}, {+hw, hr * c1}, {+hw, hr * c2}, {-hw, hr * c2}};
     body_poly(wheel, stripe, 4, kWheelStripe);
   }
-  const Frame hull(s.hull);
+  // The camera is centred on the hull and turns with it, so the hull's own frame is the camera's:
+  // its polygons map straight to pixels, the same every frame once the zoom settles, and their
+  // coverage is recorded once.
+  int slot = 0;
   for (const auto& poly : Car::hull_polygons()) {
-    Pt local[8];
-    for (std::size_t i = 0; i < poly.size(); ++i) local[i] = {poly[i].x, poly[i].y};
-    body_poly(hull, local, static_cast<int>(poly.size()), kHullColor);
+    Pt q[8];
+    const int n = static_cast<int>(poly.size());
+    for (int i = 0; i < n; ++i) q[i] = cam.view(poly[i].x, poly[i].y);
+    fill_cached(r, slot++, q, n, kHullColor);
   }
 
   // Indicator bar, in flipped surface coordinates (W = 1000, H = 800, s = 25, h = 20).

@@ -63,6 +63,15 @@ class Renderer {
 
  private:
   void draw_score(const std::string& text, cv::Mat& out);
+  // fill_convex of polygon q through a mask kept per (slot, image size), re-recorded only when q or
+  // the row limit changed since the last frame.
+  void fill_cached(Raster& r, int slot, const Pt* q, int n, Rgb8 color);
+  struct CachedShape {
+    int slot = -1, n = 0;
+    Pt v[8];
+    CoverageMask mask;
+  };
+  std::vector<CachedShape> shapes_;
   const cv::Mat& glyph(char c, int pos, int len, int w, int h);
   struct Glyph {
     char c;

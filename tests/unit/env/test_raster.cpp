@@ -185,3 +185,44 @@ TEST(Raster, RandomPolygonsMatchSupersampledCoverage) {
   }
   EXPECT_GT(checked, 50000);
 }
+
+// A recorded mask replayed over any background writes exactly what fill_convex writes there, for
+// random polygons with and without hard edges, under a row limit; recorded at another size or row
+// limit it draws nothing.
+TEST(Raster, RecordedMaskDrawsWhatFillConvexDraws) {
+  cv::RNG rng(777);
+  CoverageMask mask;
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 3 + trial % 6;
+    const double cx = rng.uniform(-4.0, 36.0), cy = rng.uniform(-4.0, 28.0);
+    const double rx = rng.uniform(0.5, 16.0), ry = rx * rng.uniform(0.1, 1.0), rot = rng.uniform(0.0, 6.3);
+    Pt v[8];
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * CV_PI * (i + rng.uniform(0.0, 0.4)) / n;
+      const double ex = rx * std::cos(t), ey = ry * std::sin(t);
+      v[i] = {cx + ex * std::cos(rot) - ey * std::sin(rot), cy + ex * std::sin(rot) + ey * std::cos(rot)};
+    }
+    const unsigned hard = trial % 3 == 0 ? 0u : static_cast<unsigned>(rng.uniform(0, 256));
+    const int limit = trial % 4 == 0 ? 17 : 24;
+    const Rgb8 c{static_cast<std::uint8_t>(rng.uniform(0, 256)), static_cast<std::uint8_t>(rng.uniform(0, 256)),
+                 static_cast<std::uint8_t>(rng.uniform(0, 256))};
+    cv::Mat background(24, 32, CV_8UC3);
+    rng.fill(background, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat drawn = background.clone(), replayed = background.clone();
+    Raster a(drawn), b(replayed);
+    a.clip_rows(limit);
+    b.clip_rows(limit);
+    a.fill_convex(v, n, c, hard);
+    b.record_convex(v, n, mask, hard);
+    ASSERT_TRUE(b.fill_mask(mask, c));
+    ASSERT_EQ(cv::countNonZero(drawn.reshape(1) != replayed.reshape(1)), 0) << "trial " << trial;
+    if (trial == 0) {
+      EXPECT_GT(cv::countNonZero(drawn.reshape(1) != background.reshape(1)), 0);
+    }
+    b.clip_rows(limit - 1);
+    EXPECT_FALSE(b.fill_mask(mask, c));
+    cv::Mat other(24, 33, CV_8UC3, cv::Scalar(1, 2, 3));
+    EXPECT_FALSE(Raster(other).fill_mask(mask, c));
+    ASSERT_EQ(cv::countNonZero(other.reshape(1) != cv::Mat(24, 33, CV_8UC3, cv::Scalar(1, 2, 3)).reshape(1)), 0);
+  }
+}

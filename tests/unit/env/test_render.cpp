@@ -97,3 +97,29 @@ TEST(Render, CachedScoreMatchesAFreshRenderer) {
     ASSERT_EQ(cv::countNonZero(a.reshape(1) != b.reshape(1)), 0) << "reward " << r;
   }
 }
+
+// The hull's coverage is recorded once per image size and replayed while its pixels stay put. A
+// renderer that has drawn every earlier frame, at both sizes in turn, through the zoom and after it,
+// must draw each frame as a fresh renderer does.
+TEST(Render, CachedHullMatchesAFreshRenderer) {
+  Renderer cached;
+  Scene s;
+  int frames = 0;
+  for (double t : {0.0, 0.5, 0.98, 1.0, 1.0, 1.3, 2.0, 0.02, 0.02, 3.0}) {
+    s.t = t;
+    s.hull = {3.0 * t, -2.0 + t, 0.7 * t - 1};
+    for (int k = 0; k < 4; ++k) s.wheels[k] = {s.hull.x + (k % 2 ? 1.0 : -1.0), s.hull.y + (k < 2 ? 1.5 : -1.5), s.hull.angle};
+    for (const cv::Size size : {cv::Size(96, 96), cv::Size(600, 400), cv::Size(96, 96)}) {
+      cv::Mat a(size, CV_8UC3), b(size, CV_8UC3);
+      cached.draw(s, a, false);
+      Renderer().draw(s, b, false);
+      ASSERT_EQ(cv::countNonZero(a.reshape(1) != b.reshape(1)), 0) << "t " << t << " size " << size;
+      ++frames;
+    }
+  }
+  // The hull is drawn: red where the car sits.
+  cv::Mat a(96, 96, CV_8UC3);
+  cached.draw(s, a, false);
+  EXPECT_GT(a.at<cv::Vec3b>(72, 48)[0], 150);
+  EXPECT_EQ(frames, 30);
+}
