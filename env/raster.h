@@ -26,7 +26,7 @@ struct Rgb8 {
 // the fully covered spans. A polygon that lands on the same pixels frame after frame (the car's
 // hull, which the camera follows) is recorded once and replayed over any background at the cost of
 // its blends alone, with the same result as drawing it. Valid for the image size and row limit it
-// was recorded at.
+// was recorded at (images up to 65535 pixels a side).
 struct CoverageMask {
   struct Pixel {
     std::uint16_t x, y, w;
