@@ -149,8 +149,9 @@ void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, Coverag
     Edge& e = edges[ne++];
     e.hard = (hard_edges >> i) & 1u;
     // On a row of a convex polygon only the edges crossing it bound the span; edges more than a
-    // pixel away vertically are implied by them, up to slivers near vertices (wider margins of -3/+2
-    // rows changed 6 pixels by one level in 3,000 frames; none at all changed 0.07% by up to 9).
+    // pixel away vertically are implied by them, up to slivers near vertices: the former margins of
+    // -3/+2 rows drew 6 pixels of 3,000 frames one level differently; taking only the rows an edge
+    // spans would change 0.07% of pixels, by up to 9 levels.
     // Clamped to the image's rows, so the int conversion cannot overflow.
     e.row0 = static_cast<int>(std::floor(std::clamp(std::min(p.y, q.y), -8.0, h_ + 8.0))) - 1;
     e.row1 = static_cast<int>(std::ceil(std::clamp(std::max(p.y, q.y), -8.0, h_ + 8.0)));
