@@ -120,8 +120,11 @@ void Renderer::draw_score(const std::string& text, cv::Mat& out) {
 
 void Renderer::fill_cached(Raster& r, int slot, const Pt* q, int n, Rgb8 color) {
   CachedShape* entry = nullptr;
-  for (CachedShape& c : shapes_)
-    if (c.slot == slot && c.mask.width == r.width() && c.mask.height == r.height()) entry = &c;
+  for (CachedShape& c : shapes_)  // entries are unique per (slot, size): added only when none matched
+    if (c.slot == slot && c.mask.width == r.width() && c.mask.height == r.height()) {
+      entry = &c;
+      break;
+    }
   if (!entry) {
     if (shapes_.size() >= 32) shapes_.clear();  // many image sizes in turn: start over
     entry = &shapes_.emplace_back();

@@ -137,6 +137,20 @@ double supersampled(const Pt* v, int n, int px, int py) {
     }
   return static_cast<double>(inside) / (kSub * kSub);
 }
+// A random convex n-gon: vertices on an ellipse with centre in [-4, x_max) x [-4, y_max), major radius
+// in [r_min, r_max), minor radius that times [aspect_min, 1), any rotation, angles jittered. Returns
+// the minor radius.
+double random_convex(cv::RNG& rng, int n, double x_max, double y_max, double r_min, double r_max, double aspect_min,
+                     Pt* v) {
+  const double cx = rng.uniform(-4.0, x_max), cy = rng.uniform(-4.0, y_max);
+  const double rx = rng.uniform(r_min, r_max), ry = rx * rng.uniform(aspect_min, 1.0), rot = rng.uniform(0.0, 6.3);
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * CV_PI * (i + rng.uniform(0.0, 0.4)) / n;
+    const double ex = rx * std::cos(t), ey = ry * std::sin(t);
+    v[i] = {cx + ex * std::cos(rot) - ey * std::sin(rot), cy + ex * std::sin(rot) + ey * std::cos(rot)};
+  }
+  return ry;
+}
 }  // namespace
 
 // Random convex polygons (quads and octagons, thin and fat, every angle, partly off the image) against
@@ -150,14 +164,8 @@ TEST(Raster, RandomPolygonsMatchSupersampledCoverage) {
   int checked = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const int n = trial % 2 == 0 ? 4 : 8;
-    const double cx = rng.uniform(-4.0, 28.0), cy = rng.uniform(-4.0, 28.0);
-    const double rx = rng.uniform(0.8, 14.0), ry = rx * rng.uniform(0.15, 1.0), rot = rng.uniform(0.0, 6.3);
     Pt v[8];
-    for (int i = 0; i < n; ++i) {
-      const double t = 2 * CV_PI * (i + rng.uniform(0.0, 0.4)) / n;
-      const double ex = rx * std::cos(t), ey = ry * std::sin(t);
-      v[i] = {cx + ex * std::cos(rot) - ey * std::sin(rot), cy + ex * std::sin(rot) + ey * std::cos(rot)};
-    }
+    const double ry = random_convex(rng, n, 28.0, 28.0, 0.8, 14.0, 0.15, v);
     cv::Mat img(24, 24, CV_8UC3, cv::Scalar(0, 0, 0));
     Raster r(img);
     r.fill_convex(v, n, {255, 255, 255});
@@ -194,14 +202,8 @@ TEST(Raster, RecordedMaskDrawsWhatFillConvexDraws) {
   CoverageMask mask;
   for (int trial = 0; trial < 100; ++trial) {
     const int n = 3 + trial % 6;
-    const double cx = rng.uniform(-4.0, 36.0), cy = rng.uniform(-4.0, 28.0);
-    const double rx = rng.uniform(0.5, 16.0), ry = rx * rng.uniform(0.1, 1.0), rot = rng.uniform(0.0, 6.3);
     Pt v[8];
-    for (int i = 0; i < n; ++i) {
-      const double t = 2 * CV_PI * (i + rng.uniform(0.0, 0.4)) / n;
-      const double ex = rx * std::cos(t), ey = ry * std::sin(t);
-      v[i] = {cx + ex * std::cos(rot) - ey * std::sin(rot), cy + ex * std::sin(rot) + ey * std::cos(rot)};
-    }
+    random_convex(rng, n, 36.0, 28.0, 0.5, 16.0, 0.1, v);
     const unsigned hard = trial % 3 == 0 ? 0u : static_cast<unsigned>(rng.uniform(0, 256));
     const int limit = trial % 4 == 0 ? 17 : 24;
     const Rgb8 c{static_cast<std::uint8_t>(rng.uniform(0, 256)), static_cast<std::uint8_t>(rng.uniform(0, 256)),
