@@ -16,8 +16,8 @@ struct Edge {
   int row0, row1;    // rows where the edge bounds the span (its vertical extent, widened)
   PixelCoverage cover;
   bool hard, flat;   // flat: |a| ~ 0, the edge bounds rows, not spans
-  // Soft, not flat: on the row through yc, pixels with centre x > any0 + slope yc have some coverage
-  // and those with x >= full0 + slope yc full coverage (a > 0; reversed for a < 0).
+  // Soft, not flat: on the row through yc, pixels xi > any0 + slope yc have some coverage and those
+  // with xi >= full0 + slope yc full coverage (a > 0; reversed for a < 0).
   double any0, full0, slope;
   // Hard edges: canonical endpoints (p below q, ties by x) so both polygons sharing the edge get the
   // same crossing arithmetic.
@@ -129,7 +129,7 @@ void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, Coverag
   double area2 = 0, xmin = v[0].x, xmax = v[0].x, ymin = v[0].y, ymax = v[0].y;
   for (int i = 0; i < n; ++i) {
     const Pt& p = v[i];
-    const Pt& q = v[(i + 1) % n];
+    const Pt& q = v[i + 1 < n ? i + 1 : 0];  // no integer division per vertex
     area2 += p.x * q.y - q.x * p.y;
     xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
     ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
@@ -142,7 +142,7 @@ void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, Coverag
   int ne = 0;
   for (int i = 0; i < n; ++i) {
     const Pt& p = v[i];
-    const Pt& q = v[(i + 1) % n];
+    const Pt& q = v[i + 1 < n ? i + 1 : 0];  // no integer division per vertex
     const double dx = q.x - p.x, dy = q.y - p.y;
     const double len2 = dx * dx + dy * dy;
     if (len2 < 1e-24) continue;
@@ -232,12 +232,13 @@ void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, Coverag
         }
         const double x_any = e.any0 + e.slope * yc, x_full = e.full0 + e.slope * yc;
         if (e.a > 0) {
-          const int first = clampi(std::floor(x_any)), full = clampi(std::ceil(x_full));
+          // Pixel floor(x_any) has d <= -w exactly: no coverage, so the partial run starts after it.
+          const int first = clampi(std::floor(x_any)) + 1, full = clampi(std::ceil(x_full));
           lo_any = std::max(lo_any, first);
           lo_full = std::max(lo_full, full);
           parts[np++] = {first, full - 1, &e};
         } else {
-          const int last = clampi(std::ceil(x_any)), full = clampi(std::floor(x_full));
+          const int last = clampi(std::ceil(x_any)) - 1, full = clampi(std::floor(x_full));
           hi_any = std::min(hi_any, last);
           hi_full = std::min(hi_full, full);
           parts[np++] = {full + 1, last, &e};

@@ -109,10 +109,19 @@ void Renderer::draw_score(const std::string& text, cv::Mat& out) {
   const int w = static_cast<int>(std::lround(125 * sx)), h = static_cast<int>(std::lround(100 * sy));
   // The shown score changes a few times a second at most: composite its glyphs only then.
   if (text != score_text_ || score_.cols != w || score_.rows != h) {
+    // A few hundred bytes: a plain loop, where OpenCV's per-call overhead would cost more than the work.
     score_.create(h, w, CV_8UC3);
-    score_.setTo(cv::Scalar(0, 0, 0));
+    const std::size_t row_bytes = 3 * static_cast<std::size_t>(w);
+    for (int y = 0; y < h; ++y) std::fill_n(score_.ptr<std::uint8_t>(y), row_bytes, std::uint8_t{0});
     const int len = static_cast<int>(text.size());
-    for (int i = 0; i < len; ++i) cv::max(score_, glyph(text[i], i, len, w, h), score_);
+    for (int i = 0; i < len; ++i) {
+      const cv::Mat& g = glyph(text[i], i, len, w, h);
+      for (int y = 0; y < h; ++y) {
+        std::uint8_t* d = score_.ptr<std::uint8_t>(y);
+        const std::uint8_t* src = g.ptr<std::uint8_t>(y);
+        for (std::size_t k = 0; k < row_bytes; ++k) d[k] = std::max(d[k], src[k]);
+      }
+    }
     score_text_ = text;
   }
   Raster(out).blit(score_, 0, static_cast<int>(std::lround(700 * sy)));
