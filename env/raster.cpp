@@ -106,6 +106,30 @@ void Raster::blit(const cv::Mat& src, int x, int y) {
                 src.ptr<std::uint8_t>(dst_rect.y - y + r, dst_rect.x - x), bytes);
 }
 
+void Raster::fill_rect(double x0, double y0, double x1, double y1, Rgb8 color) {
+  x0 = std::max(x0, 0.0), y0 = std::max(y0, 0.0);
+  x1 = std::min(x1, static_cast<double>(w_)), y1 = std::min(y1, static_cast<double>(y_end_));
+  if (!(x0 < x1 && y0 < y1)) return;  // empty, outside, or NaN
+  const int ix0 = static_cast<int>(std::floor(x0)), ix1 = static_cast<int>(std::ceil(x1)) - 1;
+  const int iy0 = static_cast<int>(std::floor(y0)), iy1 = static_cast<int>(std::ceil(y1)) - 1;
+  auto overlap = [](double lo, double hi, int i) { return std::min(hi, i + 1.0) - std::max(lo, double(i)); };
+  const double first_col = overlap(x0, x1, ix0), last_col = overlap(x0, x1, ix1);
+  const SolidRun run(color);
+  const Blender blend(color);
+  for (int yi = iy0; yi <= iy1; ++yi) {
+    std::uint8_t* row = img_.ptr<std::uint8_t>(yi);
+    const double rows = overlap(y0, y1, yi);
+    blend(row + 3 * ix0, first_col * rows);
+    if (ix1 == ix0) continue;
+    if (rows >= 1) {
+      solid_span(row, ix0 + 1, ix1 - 1, run);
+    } else {
+      for (int xi = ix0 + 1; xi < ix1; ++xi) blend(row + 3 * xi, rows);
+    }
+    blend(row + 3 * ix1, last_col * rows);
+  }
+}
+
 void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) { convex(v, n, color, hard_edges, nullptr); }
 
 void Raster::record_convex(const Pt* v, int n, CoverageMask& mask, unsigned hard_edges) {

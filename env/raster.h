@@ -52,6 +52,10 @@ class Raster {
   // v: n <= 8 vertices of a convex polygon in pixel coordinates (pixel (i, j) covers [i,i+1)x[j,j+1)),
   // either winding. Bit k of hard_edges makes edge v[k] -> v[k+1] hard.
   void fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges = 0);
+  // The axis-aligned rectangle [x0, x1) x [y0, y1) in pixel coordinates, each pixel weighted by its
+  // exact overlap with it (so a bar thinner than a pixel keeps its area), within the row limit.
+  // For the indicator bar: a quarter of fill_convex's cost, which sets up four general edges.
+  void fill_rect(double x0, double y0, double x1, double y1, Rgb8 color);
   // mask := what fill_convex(v, n, any colour, hard_edges) would write on this image now.
   void record_convex(const Pt* v, int n, CoverageMask& mask, unsigned hard_edges = 0);
   // Draws a recorded polygon in colour c. A mask recorded on another image size or row limit draws

@@ -40,8 +40,7 @@ struct Camera {
 
 // An axis-aligned rectangle given in 1000x800 surface coordinates after the flip (the HUD's frame).
 void hud_rect(Raster& r, double sx, double sy, double x0, double y0, double x1, double y1, Rgb8 c) {
-  const Pt q[4] = {{x0 * sx, y0 * sy}, {x1 * sx, y0 * sy}, {x1 * sx, y1 * sy}, {x0 * sx, y1 * sy}};
-  r.fill_convex(q, 4, c);
+  r.fill_rect(x0 * sx, y0 * sy, x1 * sx, y1 * sy, c);
 }
 
 }  // namespace
