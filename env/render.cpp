@@ -39,8 +39,11 @@ struct Camera {
 };
 
 // An axis-aligned rectangle given in 1000x800 surface coordinates after the flip (the HUD's frame).
+// pygame truncates the vertices to integers and fills spans end to end inclusive, so the rectangle
+// covers surface pixels [floor(x0), floor(x1)] x [floor(y0), floor(y1)]: a bar of height 0.01 is a
+// pixel high there, 0.12 of a pixel after the area-averaging to 96x96.
 void hud_rect(Raster& r, double sx, double sy, double x0, double y0, double x1, double y1, Rgb8 c) {
-  r.fill_rect(x0 * sx, y0 * sy, x1 * sx, y1 * sy, c);
+  r.fill_rect(std::floor(x0) * sx, std::floor(y0) * sy, (std::floor(x1) + 1) * sx, (std::floor(y1) + 1) * sy, c);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The anti-aliased rasteriser: exact area coverage on axis-aligned edges, the half-plane coverage
 // formula, and seamless hard edges between adjacent polygons.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -44,6 +45,45 @@ TEST(Raster, AxisAlignedRectangleHasExactCoverage) {
   EXPECT_EQ(img.at<cv::Vec3b>(5, 4)[0], 150);   // 3/4 covered
   EXPECT_EQ(img.at<cv::Vec3b>(4, 6)[1], 50);    // 1/2 covered
   EXPECT_EQ(img.at<cv::Vec3b>(8, 8)[0], 0);
+}
+
+// fill_rect weighs each pixel by its exact overlap with the rectangle, also where the rectangle is
+// thinner than a pixel (a product of per-edge coverages would overstate those: 0.7 x 0.6 for a bar
+// 0.3 high), and draws nothing below the row limit or for an empty or NaN rectangle.
+TEST(Raster, FillRectWeighsPixelsByTheirExactOverlap) {
+  cv::RNG rng(4242);
+  const cv::Vec3b bg(40, 80, 120);
+  const Rgb8 c{240, 0, 200};
+  int partial = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double x0 = rng.uniform(-2.0, 13.0), y0 = rng.uniform(-2.0, 13.0);
+    const double w = trial % 2 ? rng.uniform(0.05, 1.0) : rng.uniform(0.05, 8.0);
+    const double h = trial % 3 ? rng.uniform(0.05, 1.0) : rng.uniform(0.05, 8.0);
+    cv::Mat img(12, 12, CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
+    Raster r(img);
+    r.clip_rows(10);
+    r.fill_rect(x0, y0, x0 + w, y0 + h, c);
+    for (int y = 0; y < 12; ++y)
+      for (int x = 0; x < 12; ++x) {
+        const double ox = std::max(0.0, std::min(x0 + w, x + 1.0) - std::max(x0, double(x)));
+        const double oy = std::max(0.0, std::min(y0 + h, y + 1.0) - std::max(y0, double(y)));
+        const double area = y < 10 ? ox * oy : 0.0;
+        partial += area > 0.05 && area < 0.95;
+        const cv::Vec3b got = img.at<cv::Vec3b>(y, x);
+        const double want[3] = {bg[0] + (c.r - bg[0]) * area, bg[1] + (c.g - bg[1]) * area, bg[2] + (c.b - bg[2]) * area};
+        for (int k = 0; k < 3; ++k)
+          ASSERT_NEAR(got[k], want[k], 1.0) << "trial " << trial << " pixel " << x << "," << y << " channel " << k;
+      }
+  }
+  EXPECT_GT(partial, 500);
+  cv::Mat img(12, 12, CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
+  const cv::Mat before = img.clone();
+  Raster r(img);
+  r.fill_rect(5, 5, 5, 8, c);
+  r.fill_rect(6, 6, 4, 8, c);
+  r.fill_rect(std::nan(""), 2, 8, 8, c);
+  r.fill_rect(2, 2, 8, std::nan(""), c);
+  EXPECT_EQ(cv::norm(img, before, cv::NORM_INF), 0.0);
 }
 
 TEST(Raster, HardSharedEdgesLeaveNoSeam) {
