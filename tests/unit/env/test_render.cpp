@@ -1,5 +1,6 @@
 // Frames against Gymnasium's: mean absolute difference per channel value over the 96x96 frames of
 // script A (seed 0). The bar is 6/255; measured here 0.9 (reset) to 2.7 (step 100).
+#include <algorithm>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -31,6 +32,29 @@ TEST(Render, ObservationsAreCloseToGymnasiumsPixels) {
     EXPECT_LT(mad, 6.0) << it->second;
     std::printf("  frame %s: mean |diff| %.2f / 255\n", it->second.c_str(), mad);
   }
+}
+
+// The indicator bar's rows alone (84..95 of 96): bars a fraction of a pixel wide or high must
+// keep the area pygame fills for them (integer vertices, inclusive spans), not their exact area.
+TEST(Render, IndicatorBarIsCloseToGymnasiums) {
+  const auto& run = kerb::test::vectors_json("run_seed0_scriptA.json");
+  const auto actions = kerb::test::script_actions(run);
+  CarRacing env;
+  env.reset(0);
+  const cv::Rect bar(0, 84, 96, 12);
+  const std::map<int, std::string> frames = {{10, "step010"}, {49, "step049"}, {50, "step050"},
+                                             {100, "step100"}, {200, "step200"}};
+  double worst = 0;
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    env.step(actions[i]);
+    auto it = frames.find(static_cast<int>(i));
+    if (it == frames.end()) continue;
+    const cv::Mat ref = kerb::test::reference_png_rgb("seed0_scriptA_" + it->second);
+    const double mad = kerb::test::mean_abs_diff(env.observation()(bar), ref(bar));
+    std::printf("  bar %s: mean |diff| %.2f / 255\n", it->second.c_str(), mad);
+    worst = std::max(worst, mad);
+  }
+  EXPECT_LT(worst, 2.2);  // 2.01 measured; exact-area bars give 2.44
 }
 
 TEST(Render, ObservationLayoutHasTheIndicatorBar) {
