@@ -16,8 +16,8 @@ struct Edge {
   int row0, row1;    // rows where the edge bounds the span (its vertical extent, widened)
   PixelCoverage cover;
   bool hard, flat;   // flat: |a| ~ 0, the edge bounds rows, not spans
-  // Soft, not flat: on the row through yc, pixels with centre x > any0 + slope yc have some coverage
-  // and those with x >= full0 + slope yc full coverage (a > 0; reversed for a < 0).
+  // Soft, not flat: on the row through yc, pixels xi > any0 + slope yc have some coverage and those
+  // with xi >= full0 + slope yc full coverage (a > 0; reversed for a < 0).
   double any0, full0, slope;
   // Hard edges: canonical endpoints (p below q, ties by x) so both polygons sharing the edge get the
   // same crossing arithmetic.
@@ -106,6 +106,30 @@ void Raster::blit(const cv::Mat& src, int x, int y) {
                 src.ptr<std::uint8_t>(dst_rect.y - y + r, dst_rect.x - x), bytes);
 }
 
+void Raster::fill_rect(double x0, double y0, double x1, double y1, Rgb8 color) {
+  x0 = std::max(x0, 0.0), y0 = std::max(y0, 0.0);
+  x1 = std::min(x1, static_cast<double>(w_)), y1 = std::min(y1, static_cast<double>(y_end_));
+  if (!(x0 < x1 && y0 < y1)) return;  // empty, outside, or NaN
+  const int ix0 = static_cast<int>(std::floor(x0)), ix1 = static_cast<int>(std::ceil(x1)) - 1;
+  const int iy0 = static_cast<int>(std::floor(y0)), iy1 = static_cast<int>(std::ceil(y1)) - 1;
+  auto overlap = [](double lo, double hi, int i) { return std::min(hi, i + 1.0) - std::max(lo, double(i)); };
+  const double first_col = overlap(x0, x1, ix0), last_col = overlap(x0, x1, ix1);
+  const SolidRun run(color);
+  const Blender blend(color);
+  for (int yi = iy0; yi <= iy1; ++yi) {
+    std::uint8_t* row = img_.ptr<std::uint8_t>(yi);
+    const double rows = overlap(y0, y1, yi);
+    blend(row + 3 * ix0, first_col * rows);
+    if (ix1 == ix0) continue;
+    if (rows >= 1) {
+      solid_span(row, ix0 + 1, ix1 - 1, run);
+    } else {
+      for (int xi = ix0 + 1; xi < ix1; ++xi) blend(row + 3 * xi, rows);
+    }
+    blend(row + 3 * ix1, last_col * rows);
+  }
+}
+
 void Raster::fill_convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges) { convex(v, n, color, hard_edges, nullptr); }
 
 void Raster::record_convex(const Pt* v, int n, CoverageMask& mask, unsigned hard_edges) {
@@ -129,7 +153,7 @@ void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, Coverag
   double area2 = 0, xmin = v[0].x, xmax = v[0].x, ymin = v[0].y, ymax = v[0].y;
   for (int i = 0; i < n; ++i) {
     const Pt& p = v[i];
-    const Pt& q = v[(i + 1) % n];
+    const Pt& q = v[i + 1 < n ? i + 1 : 0];  // no integer division per vertex
     area2 += p.x * q.y - q.x * p.y;
     xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
     ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
@@ -142,7 +166,7 @@ void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, Coverag
   int ne = 0;
   for (int i = 0; i < n; ++i) {
     const Pt& p = v[i];
-    const Pt& q = v[(i + 1) % n];
+    const Pt& q = v[i + 1 < n ? i + 1 : 0];  // no integer division per vertex
     const double dx = q.x - p.x, dy = q.y - p.y;
     const double len2 = dx * dx + dy * dy;
     if (len2 < 1e-24) continue;
@@ -232,12 +256,13 @@ void Raster::convex(const Pt* v, int n, Rgb8 color, unsigned hard_edges, Coverag
         }
         const double x_any = e.any0 + e.slope * yc, x_full = e.full0 + e.slope * yc;
         if (e.a > 0) {
-          const int first = clampi(std::floor(x_any)), full = clampi(std::ceil(x_full));
+          // Pixel floor(x_any) has d <= -w exactly: no coverage, so the partial run starts after it.
+          const int first = clampi(std::floor(x_any)) + 1, full = clampi(std::ceil(x_full));
           lo_any = std::max(lo_any, first);
           lo_full = std::max(lo_full, full);
           parts[np++] = {first, full - 1, &e};
         } else {
-          const int last = clampi(std::ceil(x_any)), full = clampi(std::floor(x_full));
+          const int last = clampi(std::ceil(x_any)) - 1, full = clampi(std::floor(x_full));
           hi_any = std::min(hi_any, last);
           hi_full = std::min(hi_full, full);
           parts[np++] = {full + 1, last, &e};

@@ -39,9 +39,11 @@ struct Camera {
 };
 
 // An axis-aligned rectangle given in 1000x800 surface coordinates after the flip (the HUD's frame).
+// pygame truncates the vertices to integers and fills spans end to end inclusive, so the rectangle
+// covers surface pixels [floor(x0), floor(x1)] x [floor(y0), floor(y1)]: a bar of height 0.01 is a
+// pixel high there, 0.12 of a pixel after the area-averaging to 96x96.
 void hud_rect(Raster& r, double sx, double sy, double x0, double y0, double x1, double y1, Rgb8 c) {
-  const Pt q[4] = {{x0 * sx, y0 * sy}, {x1 * sx, y0 * sy}, {x1 * sx, y1 * sy}, {x0 * sx, y1 * sy}};
-  r.fill_convex(q, 4, c);
+  r.fill_rect(std::floor(x0) * sx, std::floor(y0) * sy, (std::floor(x1) + 1) * sx, (std::floor(y1) + 1) * sy, c);
 }
 
 }  // namespace
@@ -109,10 +111,19 @@ void Renderer::draw_score(const std::string& text, cv::Mat& out) {
   const int w = static_cast<int>(std::lround(125 * sx)), h = static_cast<int>(std::lround(100 * sy));
   // The shown score changes a few times a second at most: composite its glyphs only then.
   if (text != score_text_ || score_.cols != w || score_.rows != h) {
+    // A few hundred bytes: a plain loop, where OpenCV's per-call overhead would cost more than the work.
     score_.create(h, w, CV_8UC3);
-    score_.setTo(cv::Scalar(0, 0, 0));
+    const std::size_t row_bytes = 3 * static_cast<std::size_t>(w);
+    for (int y = 0; y < h; ++y) std::fill_n(score_.ptr<std::uint8_t>(y), row_bytes, std::uint8_t{0});
     const int len = static_cast<int>(text.size());
-    for (int i = 0; i < len; ++i) cv::max(score_, glyph(text[i], i, len, w, h), score_);
+    for (int i = 0; i < len; ++i) {
+      const cv::Mat& g = glyph(text[i], i, len, w, h);
+      for (int y = 0; y < h; ++y) {
+        std::uint8_t* d = score_.ptr<std::uint8_t>(y);
+        const std::uint8_t* src = g.ptr<std::uint8_t>(y);
+        for (std::size_t k = 0; k < row_bytes; ++k) d[k] = std::max(d[k], src[k]);
+      }
+    }
     score_text_ = text;
   }
   Raster(out).blit(score_, 0, static_cast<int>(std::lround(700 * sy)));
