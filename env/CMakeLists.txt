@@ -22,8 +22,9 @@ target_link_libraries(kerb_env
 # numpy does not fuse multiply-add; neither may we, or tracks stop matching Gymnasium's.
 set_source_files_properties(numpy_rng.cpp track.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # GCC 12's -O3 makes the rasteriser's row loops slower: frames 3% faster at -O2, pixel for pixel the
-# same (A/B over 3,000 recorded frames, 2026-12-16). Placed last, this -O2 overrides the -O3.
-set_source_files_properties(raster.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+# same (A/B over 3,000 recorded frames, 2026-12-16). Placed last, this -O2 overrides the -O3 of a
+# Release build.
+set_source_files_properties(raster.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O2>")
 
 add_executable(carracing tools/carracing.cpp)
 target_link_libraries(carracing PRIVATE kerb_env kerb_flags CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
