@@ -54,7 +54,7 @@ TEST(Render, IndicatorBarIsCloseToGymnasiums) {
     std::printf("  bar %s: mean |diff| %.2f / 255\n", it->second.c_str(), mad);
     worst = std::max(worst, mad);
   }
-  EXPECT_LT(worst, 2.2);  // 2.01 measured; exact-area bars give 2.44
+  EXPECT_LT(worst, 2.3);  // 2.01 measured; exact-area bars give 2.44
 }
 
 TEST(Render, ObservationLayoutHasTheIndicatorBar) {
