@@ -138,7 +138,8 @@ void Raster::fill_rect(double x0, double y0, double x1, double y1, Rgb8 color) {
     if (rows >= 1) {
       solid_span(row, ix0 + 1, ix1 - 1, run);
     } else {
-      for (int xi = ix0 + 1; xi < ix1; ++xi) blend(row + 3 * xi, rows);
+      const std::uint64_t w = Blender::weight(rows);  // the inner columns are covered in x fully
+      for (int xi = ix0 + 1; xi < ix1; ++xi) blend.apply(row + 3 * xi, w);
     }
     blend(row + 3 * ix1, last_col * rows);
   }

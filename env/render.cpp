@@ -113,8 +113,8 @@ void Renderer::draw_score(const std::string& text, cv::Mat& out) {
   if (text != score_text_ || score_.cols != w || score_.rows != h) {
     // A few hundred bytes: a plain loop, where OpenCV's per-call overhead would cost more than the work.
     score_.create(h, w, CV_8UC3);
+    Raster(score_).clear({0, 0, 0});
     const std::size_t row_bytes = 3 * static_cast<std::size_t>(w);
-    for (int y = 0; y < h; ++y) std::fill_n(score_.ptr<std::uint8_t>(y), row_bytes, std::uint8_t{0});
     const int len = static_cast<int>(text.size());
     for (int i = 0; i < len; ++i) {
       const cv::Mat& g = glyph(text[i], i, len, w, h);
