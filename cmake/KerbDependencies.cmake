@@ -16,3 +16,10 @@ endif()
 if(KERB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+find_package(mujoco 2.2 REQUIRED)
+# Mesa's software OpenGL, for offscreen MuJoCo videos without a display or a GPU.
+find_library(KERB_OSMESA_LIBRARY OSMesa REQUIRED)
+find_path(KERB_OSMESA_INCLUDE GL/osmesa.h REQUIRED)
+add_library(OSMesa::OSMesa UNKNOWN IMPORTED)
+set_target_properties(OSMesa::OSMesa PROPERTIES IMPORTED_LOCATION "${KERB_OSMESA_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${KERB_OSMESA_INCLUDE}")

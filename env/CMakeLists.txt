@@ -1,31 +1,49 @@
-# kerb_env: CarRacing-v3 (track, car, contacts, rendering). Knows nothing of learning.
+# kerb_env: the environments. Knows nothing of learning.
+#   core/       the Env interface, numpy's random stream, vector envs, files, videos
+#   carracing/  CarRacing-v3 (track, Box2D car and contacts, rasteriser) and the report's pixel pipeline
+#   pendulum/   Pendulum-v1
+#   mujoco/     Gymnasium's v4 locomotion tasks on MuJoCo 2.2.2, with Kerb's own model files
 add_library(kerb_env
-  numpy_rng.cpp
-  track.cpp
-  action.cpp
-  car_dynamics.cpp
-  raster.cpp
-  render.cpp
-  car_racing.cpp
-  pure_pursuit.cpp
-  file_io.cpp
-  wrappers.cpp
-  carracing_agent_env.cpp
-  pendulum.cpp
-  vector_env.cpp
-  video.cpp
+  core/numpy_rng.cpp
+  core/ziggurat_tables.cpp
+  core/file_io.cpp
+  core/vector_env.cpp
+  core/video.cpp
+  carracing/track.cpp
+  carracing/action.cpp
+  carracing/car_dynamics.cpp
+  carracing/raster.cpp
+  carracing/render.cpp
+  carracing/car_racing.cpp
+  carracing/pure_pursuit.cpp
+  carracing/wrappers.cpp
+  carracing/carracing_agent_env.cpp
+  pendulum/pendulum.cpp
+  mujoco/model.cpp
+  mujoco/locomotion.cpp
+  mujoco/locomotion_env.cpp
+  mujoco/offscreen.cpp
 )
 target_include_directories(kerb_env PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kerb_env
-  PUBLIC box2d::box2d opencv_core Threads::Threads OpenMP::OpenMP_CXX
-  PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json)
-# numpy does not fuse multiply-add; neither may we, or tracks stop matching Gymnasium's.
-set_source_files_properties(numpy_rng.cpp track.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+  PUBLIC box2d::box2d opencv_core Threads::Threads OpenMP::OpenMP_CXX mujoco::mujoco
+  PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json OSMesa::OSMesa)
+# Where the MuJoCo model files live: the source tree, so build-tree binaries find them. A user can
+# point elsewhere with KERB_MODEL_DIR.
+target_compile_definitions(kerb_env PRIVATE KERB_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/mujoco/models")
+# numpy does not fuse multiply-add; neither may we, or tracks and reset noise stop matching Gymnasium's.
+set_source_files_properties(core/numpy_rng.cpp carracing/track.cpp mujoco/locomotion.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # GCC 12's -O3 makes the rasteriser's row loops slower: frames 3% faster at -O2, pixel for pixel the
 # same (A/B over 3,000 recorded frames, 2026-12-16). Placed last, this -O2 overrides the -O3 of a
 # Release build.
-set_source_files_properties(raster.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O2>")
+set_source_files_properties(carracing/raster.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O2>")
 
 add_executable(carracing tools/carracing.cpp)
 target_link_libraries(carracing PRIVATE kerb_env kerb_flags CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
   opencv_imgcodecs opencv_imgproc opencv_highgui)
+
+# `locomotion record --checkpoint` drives the robot with a trained policy, so this command (not kerb_env)
+# links the PPO library.
+add_executable(locomotion tools/locomotion.cpp)
+target_link_libraries(locomotion PRIVATE kerb_env kerb_ppo kerb_flags CLI11::CLI11 fmt::fmt)

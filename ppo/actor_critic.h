@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "env/env.h"
+#include "env/core/env.h"
 #include "ppo/config.h"
 #include "ppo/nn/sequential.h"
 

@@ -9,8 +9,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "env/mujoco/locomotion.h"
+
 namespace kerb::ppo {
 namespace {
+
+// The config holds a task's canonical name only, so run directories and study files name it one way.
+bool is_locomotion(const std::string& env) {
+  const auto& names = env::locomotion_task_names();
+  return std::find(names.begin(), names.end(), env) != names.end();
+}
 
 struct Binding {
   KeyInfo info;
@@ -71,7 +79,7 @@ std::string fmt_double(double d) {
 
 const std::vector<Binding>& bindings() {
   static const std::vector<Binding> b = {
-      KERB_S(env, "task: carracing | pendulum"),
+      KERB_S(env, "task: carracing | pendulum | hopper | walker2d | halfcheetah | ant"),
       KERB_B(continuous, "carracing: continuous actions (false: the 5 discrete actions)"),
       KERB_I(seed, "run seed: network init, sampling, training tracks seed+i+k*num_envs"),
       KERB_I(total_steps, "agent steps to train, over all envs"),
@@ -217,7 +225,8 @@ void validate(const PpoConfig& c) {
   auto need = [](bool ok, const std::string& key, const std::string& what) {
     if (!ok) throw std::invalid_argument("config key '" + key + "' " + what);
   };
-  need(c.env == "carracing" || c.env == "pendulum", "env", "must be carracing or pendulum, got '" + c.env + "'");
+  need(c.env == "carracing" || c.env == "pendulum" || is_locomotion(c.env), "env",
+       "must be carracing, pendulum, hopper, walker2d, halfcheetah or ant, got '" + c.env + "'");
   need(c.total_steps > 0, "total_steps", "must be > 0");
   need(c.num_envs >= 1 && c.num_envs <= 1024, "num_envs", "must be in [1, 1024]");
   need(c.threads >= 1 && c.threads <= 64, "threads", "must be in [1, 64]");
@@ -256,6 +265,7 @@ void validate(const PpoConfig& c) {
   need(c.fault == "none" || c.fault == "flip_advantage" || c.fault == "no_truncation_bootstrap", "fault",
        "must be none, flip_advantage or no_truncation_bootstrap");
   need(c.env != "pendulum" || c.trunk == "mlp", "trunk", "must be mlp for pendulum (its observations are 3 numbers)");
+  need(!is_locomotion(c.env) || c.trunk == "mlp", "trunk", "must be mlp for " + c.env + " (its observations are a state vector)");
   need(c.env != "carracing" || c.trunk == "nature", "trunk", "must be nature for carracing (pixels)");
 }
 
@@ -269,6 +279,24 @@ PpoConfig defaults_for(const std::string& env, bool continuous) {
   PpoConfig c;
   c.env = env;
   c.continuous = continuous;
+  if (is_locomotion(env)) {
+    // CleanRL's ppo_continuous_action: one env, 2048-step rollouts, 32 minibatches, 10 epochs,
+    // lr 3e-4 annealed, separate 64x64 actor and critic, log std 0.
+    c.trunk = "mlp";
+    c.mlp_hidden = {64, 64};
+    c.shared_trunk = false;
+    c.total_steps = 1'000'000;
+    c.num_envs = 1;
+    c.threads = 1;
+    c.rollout_steps = 2048;
+    c.epochs = 10;
+    c.minibatches = 32;
+    c.lr = 3e-4;
+    c.log_std_init = 0.0;
+    c.eval_every = 50'000;
+    c.eval_episodes = 10;
+    c.checkpoint_every = 100'000;
+  }
   if (env == "pendulum") {
     // CleanRL's continuous recipe, shortened rollouts with more envs.
     c.trunk = "mlp";

@@ -5,11 +5,17 @@
 #include <memory>
 #include <random>
 
-#include "env/carracing_agent_env.h"
-#include "env/pendulum.h"
-#include "env/video.h"
+#include "env/carracing/carracing_agent_env.h"
+#include "env/core/video.h"
+#include "env/mujoco/locomotion_env.h"
+#include "env/mujoco/offscreen.h"
+#include "env/pendulum/pendulum.h"
 
 namespace kerb::ppo {
+
+namespace {
+constexpr int kRobotVideoSize = 480;
+}
 
 double EvalResult::mean() const {
   double s = 0;
@@ -30,6 +36,8 @@ double EvalResult::lap_rate() const {
 
 std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
   if (cfg.env == "pendulum") return std::make_unique<env::Pendulum>(200);
+  if (env::is_locomotion_task(cfg.env))
+    return std::make_unique<env::LocomotionEnv>(env::LocomotionConfig::defaults(env::parse_locomotion_task(cfg.env)));
   env::PipelineConfig p;
   p.car.continuous = cfg.continuous;
   p.frame_skip = cfg.frame_skip;
@@ -64,9 +72,15 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
     const std::uint64_t seed = seed_base + static_cast<std::uint64_t>(ep);
     e->reset(seed, obs.data());
     std::unique_ptr<env::VideoRecorder> rec;
+    std::unique_ptr<env::OffscreenRenderer> robot_camera;
     auto* car = dynamic_cast<env::CarRacingEnv*>(e.get());
+    auto* robot = dynamic_cast<env::LocomotionEnv*>(e.get());
     if (ep == 0 && !video.empty() && car)
       rec = std::make_unique<env::VideoRecorder>(video, env::kVideoW, env::kVideoH, 50.0 / cfg.frame_skip);
+    if (ep == 0 && !video.empty() && robot) {
+      robot_camera = std::make_unique<env::OffscreenRenderer>(robot->task().mutable_model(), kRobotVideoSize, kRobotVideoSize);
+      rec = std::make_unique<env::VideoRecorder>(video, kRobotVideoSize, kRobotVideoSize, 1.0 / robot->task().dt());
+    }
     while (true) {
       model.load_obs(obs.data(), 1);
       model.forward(false);
@@ -92,7 +106,8 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
         to_env_action(spec, act.data(), env_act.data());
       }
       const env::EnvStep r = e->step(env_act.data(), obs.data());
-      if (rec) rec->add(car->car_racing().render_frame());
+      if (rec && car) rec->add(car->car_racing().render_frame());
+      if (rec && robot) rec->add(robot_camera->render(robot->task().mutable_data(), env::chase_camera(robot->task().config().task)));
       if (r.episode_done) {
         res.returns.push_back(r.episode_return);
         res.lengths.push_back(r.episode_length);

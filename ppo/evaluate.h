@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "env/env.h"
+#include "env/core/env.h"
 #include "ppo/actor_critic.h"
 #include "ppo/config.h"
 

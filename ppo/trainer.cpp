@@ -21,8 +21,8 @@
 #include <omp.h>
 #include <fmt/format.h>
 
-#include "env/file_io.h"
-#include "env/vector_env.h"
+#include "env/core/file_io.h"
+#include "env/core/vector_env.h"
 #include "optim/adam.h"
 #include "optim/clip.h"
 #include "optim/schedule.h"

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "optim/checksum.h"
 
 namespace kerb::studies {

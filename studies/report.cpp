@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "ppo/csv_table.h"
 #include "ppo/plot.h"
 #include "ppo/provenance.h"

@@ -20,7 +20,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "ppo/provenance.h"
 #include "studies/report.h"
 

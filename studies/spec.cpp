@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 
 namespace fs = std::filesystem;
 

@@ -16,7 +16,7 @@
 #include <nlopt.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "ppo/csv_table.h"
 #include "ppo/plot.h"
 #include "ppo/provenance.h"

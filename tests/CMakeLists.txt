@@ -67,3 +67,17 @@ set(KERB_BUILD_SIGNATURE "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}
 target_compile_definitions(kerb_collapse_tests PRIVATE KERB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/golden"
   KERB_BUILD_SIGNATURE="${KERB_BUILD_SIGNATURE}")
 gtest_discover_tests(kerb_collapse_tests PROPERTIES LABELS collapse DISCOVERY_TIMEOUT 60)
+
+# The MuJoCo locomotion tasks against Gymnasium's own v4 output on this MuJoCo.
+add_executable(kerb_mujoco_tests
+  unit/mujoco/mujoco_vectors.cpp
+  unit/mujoco/test_numpy_normal.cpp
+  unit/mujoco/test_locomotion.cpp
+  unit/mujoco/test_locomotion_cli.cpp
+)
+target_link_libraries(kerb_mujoco_tests PRIVATE kerb_env kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(kerb_mujoco_tests PRIVATE
+  KERB_MUJOCO_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/mujoco-vectors"
+  KERB_LOCOMOTION_BIN="$<TARGET_FILE:locomotion>")
+add_dependencies(kerb_mujoco_tests locomotion)
+gtest_discover_tests(kerb_mujoco_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -19,14 +19,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "env/car_racing.h"
-#include "env/carracing_agent_env.h"
-#include "env/vector_env.h"
-#include "env/video.h"
+#include "env/carracing/car_racing.h"
+#include "env/carracing/carracing_agent_env.h"
+#include "env/core/vector_env.h"
+#include "env/core/video.h"
 #include <opencv2/highgui.hpp>
 #include <cstdlib>
-#include "env/file_io.h"
-#include "env/pure_pursuit.h"
+#include "env/core/file_io.h"
+#include "env/carracing/pure_pursuit.h"
 
 namespace ke = kerb::env;
 

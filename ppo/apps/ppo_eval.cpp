@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "ppo/actor_critic.h"
 #include "ppo/evaluate.h"
 #include "ppo/trainer.h"

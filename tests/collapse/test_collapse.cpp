@@ -34,7 +34,7 @@
 
 #include <fmt/format.h>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "ppo/config.h"
 #include "ppo/csv_table.h"
 #include "ppo/trainer.h"

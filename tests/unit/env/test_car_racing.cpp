@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "env/car_racing.h"
-#include "env/pure_pursuit.h"
+#include "env/carracing/car_racing.h"
+#include "env/carracing/pure_pursuit.h"
 #include "vectors.h"
 
 using namespace kerb::env;

@@ -2,8 +2,8 @@
 // Gymnasium made for seed 0 (track_seed0.json: rng_attempts).
 #include <gtest/gtest.h>
 
-#include "env/constants.h"
-#include "env/numpy_rng.h"
+#include "env/carracing/constants.h"
+#include "env/core/numpy_rng.h"
 #include "vectors.h"
 
 using kerb::env::NumpyRng;

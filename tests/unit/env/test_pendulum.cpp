@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "env/constants.h"
-#include "env/pendulum.h"
+#include "env/carracing/constants.h"
+#include "env/pendulum/pendulum.h"
 
 using namespace kerb::env;
 

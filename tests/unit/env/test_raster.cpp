@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "env/raster.h"
+#include "env/carracing/raster.h"
 
 using namespace kerb::env;
 

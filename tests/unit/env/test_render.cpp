@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "env/car_racing.h"
-#include "env/render.h"
-#include "env/numpy_rng.h"
-#include "env/track.h"
+#include "env/carracing/car_racing.h"
+#include "env/carracing/render.h"
+#include "env/core/numpy_rng.h"
+#include "env/carracing/track.h"
 #include "vectors.h"
 
 using namespace kerb::env;

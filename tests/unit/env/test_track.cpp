@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "env/file_io.h"
-#include "env/numpy_rng.h"
-#include "env/track.h"
+#include "env/core/file_io.h"
+#include "env/core/numpy_rng.h"
+#include "env/carracing/track.h"
 #include "vectors.h"
 
 using namespace kerb::env;

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "env/carracing_agent_env.h"
-#include "env/pendulum.h"
-#include "env/vector_env.h"
+#include "env/carracing/carracing_agent_env.h"
+#include "env/pendulum/pendulum.h"
+#include "env/core/vector_env.h"
 
 using namespace kerb::env;
 

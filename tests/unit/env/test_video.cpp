@@ -7,8 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "env/car_racing.h"
-#include "env/video.h"
+#include "env/carracing/car_racing.h"
+#include "env/core/video.h"
 
 using namespace kerb::env;
 

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "env/carracing_agent_env.h"
-#include "env/wrappers.h"
+#include "env/carracing/carracing_agent_env.h"
+#include "env/carracing/wrappers.h"
 
 using namespace kerb::env;
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include "env/action.h"
+#include "env/carracing/action.h"
 
 namespace kerb::test {
 

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "env/pendulum.h"
+#include "env/pendulum/pendulum.h"
 #include "ppo/actor_critic.h"
 #include "ppo/loss.h"
 

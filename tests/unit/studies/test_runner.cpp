@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "studies/report.h"
 #include "studies/runner.h"
 

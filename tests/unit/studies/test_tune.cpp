@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "env/file_io.h"
+#include "env/core/file_io.h"
 #include "ppo/config.h"
 #include "studies/tune.h"
 

@@ -1,0 +1,85 @@
+#include "env/carracing/carracing_agent_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace kerb::env {
+
+CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids) : cfg_(pipeline), aids_(aids) {
+  if (cfg_.as_float) throw std::invalid_argument("CarRacingEnv keeps observations as uint8; set as_float = false");
+  // The pipeline always runs the continuous CarRacing: step() maps a discrete action to its exact
+  // continuous equivalent itself (as Gymnasium's discrete mode does inside its step).
+  PipelineConfig inner = cfg_;
+  inner.car.continuous = true;
+  pipe_ = make_carracing_pipeline(inner, &base_);
+  spec_.name = cfg_.car.continuous ? "carracing" : "carracing-discrete";
+  spec_.obs_shape = {std::max(1, cfg_.stack), GrayResize::kSize, GrayResize::kSize};
+  spec_.obs_type = ObsType::kU8;
+  if (cfg_.car.continuous) {
+    spec_.action_dim = 3;
+    spec_.action_low = {-1.f, 0.f, 0.f};
+    spec_.action_high = {1.f, 1.f, 1.f};
+  } else {
+    spec_.num_actions = kNumDiscreteActions;
+  }
+  const int frames = cfg_.car.max_episode_steps - cfg_.zoom_frames;
+  spec_.max_episode_steps = frames > 0 ? (frames + cfg_.frame_skip - 1) / std::max(1, cfg_.frame_skip) : 0;
+}
+
+void CarRacingEnv::write_obs(void* obs) const {
+  const cv::Mat& f = pipe_->frame();
+  std::memcpy(obs, f.data, spec_.obs_bytes());
+}
+
+void CarRacingEnv::reset(std::optional<std::uint64_t> seed, void* obs) {
+  pipe_->reset(seed);
+  episode_return_ = pipe_->reset_reward();
+  episode_length_ = 0;
+  last_tiles_ = 0;
+  steps_since_tile_ = 0;
+  write_obs(obs);
+}
+
+EnvStep CarRacingEnv::step(const float* action, void* obs) {
+  Action a;
+  if (spec_.discrete()) {
+    if (!std::isfinite(action[0])) throw std::invalid_argument("discrete action is not a finite number");
+    a = discrete_to_continuous(static_cast<int>(std::lround(action[0])));
+  } else {
+    a = {action[0], action[1], action[2]};
+    check_action(a);
+  }
+  const StepResult r = pipe_->step(a, true);
+  ++episode_length_;
+  episode_return_ += r.reward;
+  EnvStep s;
+  s.true_reward = r.reward;
+  s.terminated = r.terminated;
+  s.truncated = r.truncated;
+  s.tiles_visited = r.info.tiles_visited;
+  double learner = r.reward;
+  if (aids_.any()) {
+    if (r.info.tiles_visited > last_tiles_) {
+      steps_since_tile_ = 0;
+    } else if (++steps_since_tile_ >= aids_.no_progress_steps && aids_.no_progress_steps > 0) {
+      s.truncated = true;
+    }
+    if (r.info.on_grass) learner -= aids_.grass_penalty;
+    learner *= aids_.reward_scale;
+    if (aids_.reward_clip > 0) learner = std::clamp(learner, -aids_.reward_clip, aids_.reward_clip);
+  }
+  last_tiles_ = r.info.tiles_visited;
+  s.reward = learner;
+  if (s.terminated || s.truncated) {
+    s.episode_done = true;
+    s.episode_return = episode_return_;
+    s.episode_length = episode_length_;
+    s.lap_finished = r.info.lap_finished;
+  }
+  write_obs(obs);
+  return s;
+}
+
+}  // namespace kerb::env

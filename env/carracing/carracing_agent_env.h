@@ -1,0 +1,41 @@
+#pragma once
+// CarRacing as a learner sees it: the report's pipeline (skip zoom, frame skip, gray 84x84, stack)
+// behind the Env interface, uint8 (stack, 84, 84) observations, continuous [steer, gas, brake] or
+// one float holding a discrete index, and RecordEpisodeStatistics over the env's true reward.
+// Training aids are all off by default and change only EnvStep::reward, never the statistics.
+#include <memory>
+
+#include "env/core/env.h"
+#include "env/carracing/wrappers.h"
+
+namespace kerb::env {
+
+struct TrainingAids {
+  int no_progress_steps = 0;  // end (truncate) an episode after this many agent steps without a new tile; 0 = off
+  double grass_penalty = 0;   // subtracted from the learner's reward per agent step ending on grass
+  double reward_clip = 0;     // clip the learner's reward to [-c, c]; 0 = off
+  double reward_scale = 1;    // multiply the learner's reward
+  bool any() const { return no_progress_steps > 0 || grass_penalty != 0 || reward_clip > 0 || reward_scale != 1; }
+};
+
+class CarRacingEnv final : public Env {
+ public:
+  explicit CarRacingEnv(PipelineConfig pipeline = {}, TrainingAids aids = {});
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(std::optional<std::uint64_t> seed, void* obs) override;
+  EnvStep step(const float* action, void* obs) override;
+  FrameEnv& pipeline() { return *pipe_; }
+  CarRacing& car_racing() { return *base_; }
+
+ private:
+  void write_obs(void* obs) const;
+  PipelineConfig cfg_;
+  TrainingAids aids_;
+  EnvSpec spec_;
+  std::unique_ptr<FrameEnv> pipe_;
+  CarRacing* base_ = nullptr;
+  double episode_return_ = 0;
+  int episode_length_ = 0, last_tiles_ = 0, steps_since_tile_ = 0;
+};
+
+}  // namespace kerb::env

@@ -1,0 +1,114 @@
+#include "env/core/vector_env.h"
+
+#include <cstring>
+#include <exception>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+namespace kerb::env {
+
+VectorEnv::VectorEnv(int num_envs, const Factory& make, int threads) : n_(num_envs), threads_(threads) {
+  if (n_ < 1) throw std::invalid_argument("num_envs must be >= 1, got " + std::to_string(n_));
+  if (threads_ < 1) throw std::invalid_argument("threads must be >= 1, got " + std::to_string(threads_));
+  threads_ = std::min(threads_, n_);
+  for (int i = 0; i < n_; ++i) envs_.push_back(make(i));
+  const EnvSpec& s = spec();
+  obs_.assign(s.obs_bytes() * n_, 0);
+  final_obs_.assign(s.obs_bytes() * n_, 0);
+  results_.resize(n_);
+  episodes_.assign(n_, 0);
+  since_reset_.resize(n_);
+  action_width_ = s.discrete() ? 1 : static_cast<std::size_t>(s.action_dim);
+}
+
+VectorEnv::~VectorEnv() = default;
+
+// On OpenMP's threads, the same ones Eigen's GEMMs use: a separate pool would compete for the cores
+// with OpenMP workers still spinning after the policy's forward pass (measured: with its own pool a
+// 2-thread run stepped its envs no faster than a 1-thread one). Env i runs on thread i % threads_.
+void VectorEnv::run(const std::function<void(int)>& job) {
+  errors_.assign(n_, nullptr);  // no allocation after the first run
+#pragma omp parallel for num_threads(threads_) schedule(static, 1) if (threads_ > 1)
+  for (int i = 0; i < n_; ++i) {
+    try {
+      job(i);
+    } catch (...) {
+      errors_[i] = std::current_exception();
+    }
+  }
+  for (const auto& e : errors_)
+    if (e) std::rethrow_exception(e);
+}
+
+void VectorEnv::reset(std::uint64_t seed) {
+  const std::size_t ob = spec().obs_bytes();
+  seed_ = seed;
+  const std::function<void(int)> job = [&](int i) {
+    episodes_[i] = 0;
+    since_reset_[i].clear();
+    envs_[i]->reset(episode_seed(i), obs_.data() + i * ob);
+    results_[i] = EnvStep{};
+  };
+  run(job);
+}
+
+void VectorEnv::step(const float* actions) {
+  const std::size_t ob = spec().obs_bytes();
+  actions_ = actions;
+  const std::function<void(int)> job = [&](int i) {
+    std::uint8_t* o = obs_.data() + i * ob;
+    const float* a = actions_ + i * action_width_;
+    EnvStep r = envs_[i]->step(a, o);
+    since_reset_[i].insert(since_reset_[i].end(), a, a + action_width_);
+    if (r.terminated || r.truncated) {
+      std::memcpy(final_obs_.data() + i * ob, o, ob);
+      ++episodes_[i];
+      since_reset_[i].clear();
+      envs_[i]->reset(episode_seed(i), o);
+    }
+    results_[i] = r;
+  };
+  run(job);
+}
+
+void VectorEnv::save_state(std::ostream& out) const {
+  auto put = [&](std::uint64_t v) { out.write(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(static_cast<std::uint64_t>(n_));
+  put(seed_);
+  for (int i = 0; i < n_; ++i) {
+    put(episodes_[i]);
+    put(since_reset_[i].size());
+    out.write(reinterpret_cast<const char*>(since_reset_[i].data()),
+              static_cast<std::streamsize>(since_reset_[i].size() * sizeof(float)));
+  }
+}
+
+void VectorEnv::load_state(std::istream& in) {
+  auto get = [&] {
+    std::uint64_t v = 0;
+    if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) throw std::runtime_error("vector env state is truncated");
+    return v;
+  };
+  if (get() != static_cast<std::uint64_t>(n_))
+    throw std::runtime_error("vector env state is for a different number of envs");
+  seed_ = get();
+  for (int i = 0; i < n_; ++i) {
+    episodes_[i] = get();
+    const std::uint64_t len = get();
+    if (len % action_width_ != 0 || len > (1u << 26)) throw std::runtime_error("vector env state is corrupted");
+    since_reset_[i].resize(len);
+    if (!in.read(reinterpret_cast<char*>(since_reset_[i].data()), static_cast<std::streamsize>(len * sizeof(float))))
+      throw std::runtime_error("vector env state is truncated");
+  }
+  const std::size_t ob = spec().obs_bytes();
+  const std::function<void(int)> job = [&](int i) {
+    std::uint8_t* o = obs_.data() + i * ob;
+    envs_[i]->reset(episode_seed(i), o);
+    for (std::size_t k = 0; k < since_reset_[i].size(); k += action_width_) envs_[i]->step(&since_reset_[i][k], o);
+    results_[i] = EnvStep{};
+  };
+  run(job);
+}
+
+}  // namespace kerb::env

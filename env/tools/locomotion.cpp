@@ -1,0 +1,278 @@
+// locomotion: check and use Kerb's MuJoCo locomotion tasks from the shell.
+//   locomotion replay --task TASK [--seed S] [--reset-noise-scale X] [--use-contact-forces] [--no-terminate]
+//                     --actions A.csv --out OUT.jsonl     one JSON line per step, Gymnasium's vector keys
+//   locomotion bench  --task TASK [--steps N] [--repeat R] [--envs N --threads T]
+//                     env steps/s next to bare mj_step x frame_skip on the same model; VectorEnv scaling
+//   locomotion record --task TASK [--checkpoint DIR | --actions A.csv] --out FILE.{mp4,gif} [--seed S]
+//                     an episode rendered offscreen (OSMesa); a trained policy needs ppo-train's run
+// This command links the PPO library only for `record --checkpoint`; kerb_env itself knows nothing of it.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "env/core/file_io.h"
+#include "env/core/vector_env.h"
+#include "env/core/video.h"
+#include "env/mujoco/locomotion.h"
+#include "env/mujoco/locomotion_env.h"
+#include "env/mujoco/offscreen.h"
+#include "ppo/evaluate.h"
+#include "ppo/trainer.h"
+
+namespace ke = kerb::env;
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+    out.push_back(cell);
+  }
+  return out;
+}
+
+// A header a0,a1,...,a{width-1} and one row of doubles per step. Values are taken as written, in
+// double: Gymnasium's MuJoCo envs do not cast actions to float32.
+std::vector<std::vector<double>> read_actions(const std::string& path, int width) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot open actions file '" + path + "'");
+  std::string line;
+  if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file; expected a header line a0,a1,...");
+  std::string want;
+  for (int i = 0; i < width; ++i) want += (i ? ",a" : "a") + std::to_string(i);
+  const auto header = split_csv(line);
+  std::string got;
+  for (std::size_t i = 0; i < header.size(); ++i) got += (i ? "," : "") + header[i];
+  if (got != want)
+    throw std::runtime_error(fmt::format("{}:1: header must be '{}' ({} actions), got '{}'", path, want, width, line));
+  std::vector<std::vector<double>> rows;
+  int lineno = 1;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty() || line == "\r") continue;
+    const auto cells = split_csv(line);
+    if (static_cast<int>(cells.size()) != width)
+      throw std::runtime_error(fmt::format("{}:{}: expected {} values, got {}", path, lineno, width, cells.size()));
+    std::vector<double> row(width);
+    for (int i = 0; i < width; ++i) {
+      char* end = nullptr;
+      row[i] = std::strtod(cells[i].c_str(), &end);
+      if (cells[i].empty() || *end != '\0')
+        throw std::runtime_error(fmt::format("{}:{}: a{} = '{}' is not a number", path, lineno, i, cells[i]));
+      if (!std::isfinite(row[i]))
+        throw std::runtime_error(fmt::format("{}:{}: a{} = '{}' is not finite; actions must be finite", path, lineno, i, cells[i]));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string json_array(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{:.17g}", i ? "," : "", v[i]);
+  return s + "]";
+}
+
+ke::LocomotionConfig task_config(const std::string& task, double noise, bool contact, bool no_terminate) {
+  auto cfg = ke::LocomotionConfig::defaults(ke::parse_locomotion_task(task));
+  if (noise >= 0) cfg.reset_noise_scale = noise;
+  cfg.use_contact_forces = contact;
+  if (no_terminate) cfg.terminate_when_unhealthy = false;
+  return cfg;
+}
+
+int cmd_replay(const ke::LocomotionConfig& cfg, std::uint64_t seed, const std::string& actions_path, const std::string& out) {
+  ke::Locomotion env(cfg);
+  const auto actions = read_actions(actions_path, env.action_size());
+  std::string text = "{\"reset_obs\": " + json_array(env.reset(seed)) + "}\n";
+  const bool ant = cfg.task == ke::LocomotionTask::kAnt;
+  const bool survive = cfg.task != ke::LocomotionTask::kHalfCheetah;
+  for (std::size_t t = 0; t < actions.size(); ++t) {
+    const ke::LocomotionStep r = env.step(actions[t].data());
+    const ke::LocomotionInfo& i = r.info;
+    text += fmt::format("{{\"t\": {}, \"action\": {}, \"obs\": {}, \"reward\": {:.17g}, \"terminated\": {}, \"truncated\": {}, "
+                        "\"x_position\": {:.17g}, \"x_velocity\": {:.17g}, \"reward_forward\": {:.17g}, \"reward_ctrl\": {:.17g}",
+                        t, json_array(actions[t]), json_array(env.observation()), r.reward, r.terminated, r.truncated,
+                        i.x_position, i.x_velocity, i.reward_forward, i.reward_ctrl);
+    if (survive) text += fmt::format(", \"reward_survive\": {:.17g}", i.reward_survive);
+    if (ant)
+      text += fmt::format(", \"y_position\": {:.17g}, \"y_velocity\": {:.17g}, \"qpos_x\": {:.17g}, \"qpos_y\": {:.17g}",
+                          i.y_position, i.y_velocity, env.data()->qpos[0], env.data()->qpos[1]);
+    if (cfg.use_contact_forces) text += fmt::format(", \"contact_cost\": {:.17g}", i.contact_cost);
+    text += "}\n";
+    if (r.terminated || r.truncated) break;
+  }
+  ke::write_file_atomic(out, text);
+  return 0;
+}
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Uniform random actions in [-1, 1], made before the clock starts so both loops step the same ones.
+std::vector<double> random_actions(int steps, int nu) {
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> a(static_cast<std::size_t>(steps) * nu);
+  for (double& x : a) x = u(g);
+  return a;
+}
+
+int cmd_bench(const ke::LocomotionConfig& cfg, int steps, int repeat, int envs, int threads) {
+  ke::Locomotion env(cfg);
+  ke::MujocoModel bare(cfg.model_path.empty() ? ke::locomotion_model_path(cfg.task) : cfg.model_path);
+  const int nu = env.action_size(), fs = env.frame_skip();
+  const auto actions = random_actions(steps, nu);
+  std::vector<char> reset_after(steps, 0);
+  double best_env = 1e300, best_bare = 1e300;
+  for (int pass = 0; pass < repeat; ++pass) {
+    // the env, with its resets where episodes end
+    env.reset(pass);
+    auto t0 = Clock::now();
+    for (int s = 0; s < steps; ++s) {
+      const auto r = env.step(&actions[static_cast<std::size_t>(s) * nu]);
+      if (r.terminated || r.truncated) {
+        reset_after[s] = 1;
+        env.reset();
+      }
+    }
+    best_env = std::min(best_env, seconds_since(t0));
+    // bare physics on the same model, reset where the env reset
+    mjModel* m = bare.model();
+    mjData* d = bare.data();
+    mj_resetData(m, d);
+    mj_forward(m, d);
+    t0 = Clock::now();
+    for (int s = 0; s < steps; ++s) {
+      for (int i = 0; i < nu; ++i) d->ctrl[i] = actions[static_cast<std::size_t>(s) * nu + i];
+      for (int k = 0; k < fs; ++k) mj_step(m, d);
+      if (reset_after[s]) {
+        mj_resetData(m, d);
+        mj_forward(m, d);
+      }
+    }
+    best_bare = std::min(best_bare, seconds_since(t0));
+  }
+  const std::string name = ke::locomotion_task_name(cfg.task);
+  std::cout << fmt::format("{}: env {:.0f} steps/s, bare mj_step x {} {:.0f} steps/s, env/bare time {:.3f} (best of {}, {} steps)\n",
+                           name, steps / best_env, fs, steps / best_bare, best_env / best_bare, repeat, steps);
+  if (envs > 0) {
+    const std::vector<float> fa(actions.begin(), actions.begin() + static_cast<std::ptrdiff_t>(envs) * nu);
+    auto rate = [&](int t) {
+      ke::VectorEnv v(envs, [&](int) { return std::make_unique<ke::LocomotionEnv>(cfg); }, t);
+      v.reset(0);
+      const int rounds = std::max(1, steps / envs);
+      double best = 1e300;
+      for (int pass = 0; pass < repeat; ++pass) {
+        const auto t0 = Clock::now();
+        for (int s = 0; s < rounds; ++s) v.step(fa.data());
+        best = std::min(best, seconds_since(t0));
+      }
+      return static_cast<double>(rounds) * envs / best;
+    };
+    const double one = rate(1), many = rate(threads);
+    std::cout << fmt::format("{}: VectorEnv of {} envs: 1 thread {:.0f} steps/s, {} threads {:.0f} steps/s, {:.2f}x\n", name,
+                             envs, one, threads, many, many / one);
+  }
+  return 0;
+}
+
+int cmd_record(const ke::LocomotionConfig& cfg, std::uint64_t seed, const std::string& checkpoint,
+               const std::string& actions_path, const std::string& out) {
+  if (!checkpoint.empty()) {
+    kerb::ppo::PpoConfig run = kerb::ppo::load_run_config(checkpoint);
+    if (run.env != ke::locomotion_task_name(cfg.task))
+      throw std::invalid_argument("the run in '" + checkpoint + "' trained on " + run.env + ", not " +
+                                  ke::locomotion_task_name(cfg.task));
+    auto probe = kerb::ppo::make_env(run, true);
+    kerb::ppo::ActorCritic model(probe->spec(), run);
+    std::ifstream in(checkpoint + "/model.bin", std::ios::binary);
+    if (!in) throw std::runtime_error("no model.bin in '" + checkpoint + "'");
+    model.load(in);
+    const auto r = kerb::ppo::evaluate(model, run, 1, seed, out);
+    std::cerr << fmt::format("locomotion record: {} steps, return {:.1f}, written to {}\n", r.lengths[0], r.returns[0], out);
+    return 0;
+  }
+  ke::Locomotion env(cfg);
+  const auto actions = actions_path.empty() ? std::vector<std::vector<double>>{} : read_actions(actions_path, env.action_size());
+  constexpr int kSize = 480;
+  ke::OffscreenRenderer camera(env.mutable_model(), kSize, kSize);
+  ke::VideoRecorder rec(out, kSize, kSize, 1.0 / env.dt());
+  env.reset(seed);
+  const std::vector<double> zero(env.action_size(), 0.0);
+  double ret = 0;
+  int t = 0;
+  for (;; ++t) {
+    const bool scripted = !actions.empty();
+    if (scripted && t >= static_cast<int>(actions.size())) break;
+    const auto r = env.step(scripted ? actions[t].data() : zero.data());
+    ret += r.reward;
+    rec.add(camera.render(env.mutable_data(), ke::chase_camera(cfg.task)));
+    if (r.terminated || r.truncated) {
+      ++t;
+      break;
+    }
+  }
+  rec.close();
+  std::cerr << fmt::format("locomotion record: {} steps, return {:.1f}, written to {}\n", t, ret, out);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"locomotion: Gymnasium's v4 MuJoCo tasks (hopper, walker2d, halfcheetah, ant) in Kerb"};
+  app.require_subcommand(1);
+  std::string task, actions, out, checkpoint;
+  std::uint64_t seed = 0;
+  double noise = -1;
+  bool contact = false, no_terminate = false;
+  int steps = 20000, repeat = 3, envs = 0, threads = 2;
+
+  auto* replay = app.add_subcommand("replay", "step a scripted action CSV and write one JSON line per step");
+  auto* bench = app.add_subcommand("bench", "env steps/s on one core against bare MuJoCo physics");
+  auto* record = app.add_subcommand("record", "record an episode offscreen (.mp4 or .gif, 480x480)");
+  for (auto* sub : {replay, bench, record}) {
+    sub->add_option("--task", task, "hopper | walker2d | halfcheetah | ant")->required();
+    sub->add_option("--reset-noise-scale", noise, "reset noise scale (default: the task's)");
+    sub->add_flag("--use-contact-forces", contact, "Ant: contact forces in obs and reward");
+    sub->add_flag("--no-terminate", no_terminate, "terminate_when_unhealthy = False");
+  }
+  for (auto* sub : {replay, record}) sub->add_option("--seed", seed, "reset seed (numpy's default_rng)");
+  replay->add_option("--actions", actions, "CSV: header a0,a1,..., one row per step")->required();
+  replay->add_option("--out", out, "JSONL output")->required();
+  bench->add_option("--steps", steps, "agent steps per pass")->check(CLI::PositiveNumber);
+  bench->add_option("--repeat", repeat, "passes (the fastest counts)")->check(CLI::PositiveNumber);
+  bench->add_option("--envs", envs, "also time a VectorEnv of this many envs on 1 and --threads threads");
+  bench->add_option("--threads", threads, "threads for the VectorEnv timing")->check(CLI::PositiveNumber);
+  record->add_option("--checkpoint", checkpoint, "ppo-train run directory: its deterministic policy drives");
+  record->add_option("--actions", actions, "CSV actions instead of a policy (neither: zero action)");
+  record->add_option("--out", out, "video file (.mp4 or .gif)")->required();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto cfg = task_config(task, noise, contact, no_terminate);
+    if (*replay) return cmd_replay(cfg, seed, actions, out);
+    if (*bench) return cmd_bench(cfg, steps, repeat, envs, threads);
+    if (*record) {
+      if (!checkpoint.empty() && !actions.empty()) throw std::invalid_argument("--checkpoint and --actions exclude each other");
+      return cmd_record(cfg, seed, checkpoint, actions, out);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "locomotion: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,312 @@
+// Kerb's locomotion tasks against what Gymnasium's own v4 code produced on this MuJoCo 2.2.2
+// (tests/data/mujoco-vectors): every number is compared for equality, bit for bit.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "env/mujoco/locomotion.h"
+#include "env/mujoco/locomotion_env.h"
+#include "mujoco_vectors.h"
+
+namespace ke = kerb::env;
+namespace kt = kerb::test;
+
+namespace {
+
+// Index of the first entry that differs (or the shorter size), -1 when equal.
+long first_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return static_cast<long>(std::min(a.size(), b.size()));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return static_cast<long>(i);
+  return -1;
+}
+
+ke::LocomotionConfig noiseless(ke::LocomotionTask task) {
+  auto cfg = ke::LocomotionConfig::defaults(task);
+  cfg.reset_noise_scale = 0;
+  return cfg;
+}
+
+}  // namespace
+
+TEST(Locomotion, ModelsHaveGymnasiumsSizes) {
+  for (const auto& t : kt::all_tasks()) {
+    ke::Locomotion env(ke::LocomotionConfig::defaults(t.task));
+    const auto& ref = kt::json_file(t.stem + "_v4_script_reset.json");
+    SCOPED_TRACE(t.stem);
+    EXPECT_EQ(env.model()->nq, ref["nq"].get<int>());
+    EXPECT_EQ(env.model()->nv, ref["nv"].get<int>());
+    EXPECT_EQ(env.model()->nu, ref["nu"].get<int>());
+    EXPECT_EQ(env.model()->nbody, ref["nbody"].get<int>());
+    EXPECT_EQ(env.obs_size(), ref["obs_size"].get<int>());
+    EXPECT_EQ(env.frame_skip(), ref["frame_skip"].get<int>());
+    EXPECT_EQ(env.model()->opt.timestep, ref["timestep"].get<double>());
+    EXPECT_EQ(env.dt(), ref["dt"].get<double>());
+    EXPECT_EQ(first_difference(std::vector<double>(env.model()->qpos0, env.model()->qpos0 + env.model()->nq),
+                               kt::doubles(ref["init_qpos"])), -1);
+    for (int i = 0; i < env.action_size(); ++i) {
+      EXPECT_EQ(env.action_low(i), -1.0);
+      EXPECT_EQ(env.action_high(i), 1.0);
+    }
+  }
+}
+
+// The scripted runs with no reset noise: the whole trajectory, every info term, the step that ends it.
+TEST(Locomotion, ScriptedRunsAreGymnasiumsBitForBit) {
+  for (const auto& t : kt::all_tasks()) {
+    SCOPED_TRACE(t.stem);
+    ke::Locomotion env(noiseless(t.task));
+    const auto& ref_reset = kt::json_file(t.stem + "_v4_script_reset.json");
+    EXPECT_EQ(first_difference(env.reset(0), kt::doubles(ref_reset["reset_obs"])), -1);
+    const auto& steps = kt::jsonl(t.stem + "_v4_script.jsonl");
+    ASSERT_FALSE(steps.empty());
+    std::size_t n = 0;
+    for (const auto& s : steps) {
+      const auto action = kt::doubles(s["action"]);
+      const ke::LocomotionStep r = env.step(action.data());
+      const int step = s["t"].get<int>();
+      ASSERT_EQ(first_difference(env.observation(), kt::doubles(s["obs"])), -1) << "obs at step " << step;
+      ASSERT_EQ(r.reward, s["reward"].get<double>()) << "step " << step;
+      ASSERT_EQ(r.terminated, s["terminated"].get<bool>()) << "step " << step;
+      ASSERT_EQ(r.truncated, s["truncated"].get<bool>()) << "step " << step;
+      ASSERT_EQ(r.info.x_position, s["x_position"].get<double>()) << "step " << step;
+      ASSERT_EQ(r.info.x_velocity, s["x_velocity"].get<double>()) << "step " << step;
+      ASSERT_EQ(r.info.reward_forward, s["reward_forward"].get<double>()) << "step " << step;
+      ASSERT_EQ(r.info.reward_ctrl, s["reward_ctrl"].get<double>()) << "step " << step;
+      if (s.contains("reward_survive")) {
+        ASSERT_EQ(r.info.reward_survive, s["reward_survive"].get<double>());
+      }
+      if (s.contains("y_position")) {
+        ASSERT_EQ(r.info.y_position, s["y_position"].get<double>()) << "step " << step;
+        ASSERT_EQ(r.info.y_velocity, s["y_velocity"].get<double>()) << "step " << step;
+        ASSERT_EQ(env.data()->qpos[0], s["qpos_x"].get<double>()) << "step " << step;
+        ASSERT_EQ(env.data()->qpos[1], s["qpos_y"].get<double>()) << "step " << step;
+      }
+      ++n;
+      if (r.terminated || r.truncated) break;
+    }
+    EXPECT_EQ(n, steps.size()) << "the run ended on another step than Gymnasium's";
+  }
+}
+
+// Seeds 0-9: Gymnasium's reset noise from numpy's stream, the state after reset, the first steps,
+// and (seed 0) a second reset that keeps drawing from the same generator.
+TEST(Locomotion, SeededResetsAndStepsAreGymnasiumsBitForBit) {
+  for (const auto& t : kt::all_tasks()) {
+    SCOPED_TRACE(t.stem);
+    const auto& runs = kt::jsonl(t.stem + "_v4_seeded.jsonl");
+    ASSERT_EQ(runs.size(), 10u);
+    for (const auto& run : runs) {
+      const auto seed = run["seed"].get<std::uint64_t>();
+      SCOPED_TRACE("seed " + std::to_string(seed));
+      ke::Locomotion env(ke::LocomotionConfig::defaults(t.task));
+      ASSERT_EQ(env.config().reset_noise_scale, run["reset_noise_scale"].get<double>());
+      EXPECT_EQ(first_difference(env.reset(seed), kt::doubles(run["reset_obs"])), -1);
+      const mjData* d = env.data();
+      EXPECT_EQ(first_difference(std::vector<double>(d->qpos, d->qpos + env.model()->nq), kt::doubles(run["reset_qpos"])), -1);
+      EXPECT_EQ(first_difference(std::vector<double>(d->qvel, d->qvel + env.model()->nv), kt::doubles(run["reset_qvel"])), -1);
+      int n = 0;
+      for (const auto& s : run["steps"]) {
+        const auto action = kt::doubles(s["action"]);
+        const ke::LocomotionStep r = env.step(action.data());
+        const int step = s["t"].get<int>();
+        ASSERT_EQ(first_difference(env.observation(), kt::doubles(s["obs"])), -1) << "obs at step " << step;
+        ASSERT_EQ(r.reward, s["reward"].get<double>()) << "step " << step;
+        ASSERT_EQ(r.terminated, s["terminated"].get<bool>()) << "step " << step;
+        ASSERT_EQ(r.truncated, s["truncated"].get<bool>()) << "step " << step;
+        const auto& info = s["info"];
+        ASSERT_EQ(r.info.x_position, info["x_position"].get<double>()) << "step " << step;
+        ASSERT_EQ(r.info.x_velocity, info["x_velocity"].get<double>()) << "step " << step;
+        if (info.contains("y_velocity")) {
+          ASSERT_EQ(r.info.y_velocity, info["y_velocity"].get<double>());
+        }
+        if (info.contains("reward_run")) {
+          ASSERT_EQ(r.info.reward_forward, info["reward_run"].get<double>());
+        }
+        if (info.contains("reward_forward")) {
+          ASSERT_EQ(r.info.reward_forward, info["reward_forward"].get<double>());
+        }
+        if (info.contains("reward_ctrl")) {
+          ASSERT_EQ(r.info.reward_ctrl, info["reward_ctrl"].get<double>());
+        }
+        if (info.contains("reward_survive")) {
+          ASSERT_EQ(r.info.reward_survive, info["reward_survive"].get<double>());
+        }
+        ++n;
+        if (r.terminated || r.truncated) break;
+      }
+      EXPECT_EQ(n, run["n_steps"].get<int>());
+      if (run.contains("second_reset_obs")) {
+        EXPECT_EQ(first_difference(env.reset(), kt::doubles(run["second_reset_obs"])), -1);
+        EXPECT_EQ(first_difference(std::vector<double>(d->qvel, d->qvel + env.model()->nv), kt::doubles(run["second_reset_qvel"])), -1);
+      }
+    }
+  }
+}
+
+TEST(Locomotion, ZeroActionEndsWhereGymnasiumsDoes) {
+  // Measured on Gymnasium's code (mujoco-vectors/README.md): no noise, zero action.
+  const std::pair<ke::LocomotionTask, int> cases[] = {{ke::LocomotionTask::kHopper, 140},
+                                                      {ke::LocomotionTask::kWalker2d, 130},
+                                                      {ke::LocomotionTask::kHalfCheetah, 999},
+                                                      {ke::LocomotionTask::kAnt, 999}};
+  for (const auto& [task, last] : cases) {
+    ke::Locomotion env(noiseless(task));
+    env.reset(0);
+    const std::vector<double> zero(env.action_size(), 0.0);
+    int t = 0;
+    ke::LocomotionStep r;
+    for (;; ++t) {
+      r = env.step(zero.data());
+      if (r.terminated || r.truncated) break;
+    }
+    EXPECT_EQ(t, last) << ke::locomotion_task_name(task);
+    EXPECT_EQ(r.truncated, last == 999) << ke::locomotion_task_name(task);
+  }
+}
+
+TEST(Locomotion, NoTerminateRunsToTheTimeLimitAndPaysSurviveOnlyWhileHealthy) {
+  auto cfg = noiseless(ke::LocomotionTask::kHopper);
+  cfg.terminate_when_unhealthy = false;
+  ke::Locomotion env(cfg);
+  env.reset(0);
+  const std::vector<double> zero(3, 0.0);
+  int unhealthy_steps = 0;
+  for (int t = 0; t < 1000; ++t) {
+    const auto r = env.step(zero.data());
+    EXPECT_FALSE(r.terminated);
+    EXPECT_EQ(r.truncated, t == 999);
+    EXPECT_EQ(r.info.reward_survive, r.info.healthy ? 1.0 : 0.0);
+    unhealthy_steps += !r.info.healthy;
+  }
+  EXPECT_GT(unhealthy_steps, 800);  // it falls at step 140 and stays down
+}
+
+TEST(Locomotion, CtrlCostIsOnTheUnclippedAction) {
+  // |a| = 2 and |a| = 1 drive the motors alike (MuJoCo clamps ctrl), but cost 4x as much.
+  ke::Locomotion one(noiseless(ke::LocomotionTask::kHopper)), two(noiseless(ke::LocomotionTask::kHopper));
+  one.reset(0);
+  two.reset(0);
+  const double a1[] = {1, -1, 1}, a2[] = {2, -2, 2};
+  const auto r1 = one.step(a1), r2 = two.step(a2);
+  EXPECT_EQ(one.observation(), two.observation());
+  EXPECT_DOUBLE_EQ(r2.info.reward_ctrl, 4 * r1.info.reward_ctrl);
+}
+
+TEST(Locomotion, AntContactForcesJoinObservationAndReward) {
+  auto cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kAnt);
+  cfg.use_contact_forces = true;
+  ke::Locomotion env(cfg);
+  EXPECT_EQ(env.obs_size(), 27 + 14 * 6);
+  env.reset(3);
+  const std::vector<double> a(8, 0.5);
+  double total_contact = 0;
+  for (int t = 0; t < 30; ++t) {
+    const auto r = env.step(a.data());
+    EXPECT_GE(r.info.contact_cost, 0);
+    EXPECT_NEAR(r.reward, r.info.reward_forward + r.info.reward_survive + r.info.reward_ctrl - r.info.contact_cost, 1e-12);
+    for (int i = 27; i < env.obs_size(); ++i) ASSERT_LE(std::abs(env.observation()[i]), 1.0);
+    total_contact += r.info.contact_cost;
+  }
+  EXPECT_GT(total_contact, 0);  // the legs touch the floor, so cfrc_ext was filled in
+}
+
+TEST(Locomotion, FloorFrictionScaleChangesTheRunAndOneRestoresIt) {
+  auto run = [](ke::Locomotion& env) {
+    env.reset(5);
+    const std::vector<double> a(8, 0.7);
+    for (int t = 0; t < 100; ++t) env.step(a.data());
+    return env.data()->qpos[0];
+  };
+  ke::Locomotion env(ke::LocomotionConfig::defaults(ke::LocomotionTask::kAnt));
+  const double normal = run(env);
+  env.set_floor_friction_scale(0.02);
+  EXPECT_EQ(env.floor_friction_scale(), 1.0);  // not before the next reset
+  const double slippery = run(env);
+  EXPECT_EQ(env.floor_friction_scale(), 0.02);
+  EXPECT_EQ(env.model()->geom_friction[0], 0.02);  // the floor, as Dohare et al.'s friction value
+  EXPECT_NE(slippery, normal);
+  env.set_floor_friction_scale(1.0);
+  EXPECT_EQ(run(env), normal);
+  EXPECT_THROW(env.set_floor_friction_scale(0.0), std::invalid_argument);
+  EXPECT_THROW(env.set_floor_friction_scale(std::nan("")), std::invalid_argument);
+}
+
+TEST(Locomotion, BadInputIsAClearError) {
+  ke::Locomotion env(ke::LocomotionConfig::defaults(ke::LocomotionTask::kWalker2d));
+  env.reset(0);
+  std::vector<double> a(6, 0.0);
+  a[4] = std::nan("");
+  try {
+    env.step(a.data());
+    FAIL() << "a NaN action was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("action[4] is NaN"), std::string::npos) << e.what();
+  }
+  a[4] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(env.step(a.data()), std::invalid_argument);
+
+  try {
+    ke::parse_locomotion_task("humanoid");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("hopper, walker2d, halfcheetah, ant"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ke::parse_locomotion_task("HalfCheetah-v4"), ke::LocomotionTask::kHalfCheetah);
+  EXPECT_EQ(ke::parse_locomotion_task("Walker2d"), ke::LocomotionTask::kWalker2d);
+
+  auto cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kHopper);
+  cfg.model_path = "/nonexistent/hopper.xml";
+  try {
+    ke::Locomotion missing(cfg);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/hopper.xml"), std::string::npos) << e.what();
+  }
+  const auto bad = std::filesystem::temp_directory_path() / "kerb_bad_model.xml";
+  std::ofstream(bad) << "<mujoco><worldbody><body><geom type=\"capsule\" size=\"oops\"/></body></worldbody></mujoco>\n";
+  cfg.model_path = bad.string();
+  try {
+    ke::Locomotion malformed(cfg);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(bad.string()), std::string::npos) << what;
+    EXPECT_GT(what.size(), bad.string().size() + 20) << "MuJoCo's own message is missing: " << what;
+  }
+
+  cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kHopper);
+  cfg.use_contact_forces = true;
+  EXPECT_THROW(ke::Locomotion{cfg}, std::invalid_argument);
+  cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kHopper);
+  cfg.reset_noise_scale = -1;
+  EXPECT_THROW(ke::Locomotion{cfg}, std::invalid_argument);
+}
+
+TEST(LocomotionEnv, FloatObservationsAndEpisodeStatistics) {
+  ke::LocomotionEnv env(ke::LocomotionConfig::defaults(ke::LocomotionTask::kHalfCheetah));
+  const auto& spec = env.spec();
+  EXPECT_EQ(spec.name, "halfcheetah");
+  EXPECT_EQ(spec.obs_size(), 17u);
+  EXPECT_EQ(spec.action_dim, 6);
+  EXPECT_EQ(spec.max_episode_steps, 1000);
+  std::vector<float> obs(spec.obs_size());
+  env.reset(4, obs.data());
+  for (std::size_t i = 0; i < obs.size(); ++i) EXPECT_EQ(obs[i], static_cast<float>(env.task().observation()[i]));
+  const std::vector<float> a(6, 0.3f);
+  double sum = 0;
+  for (int t = 0; t < 1000; ++t) {
+    const auto r = env.step(a.data(), obs.data());
+    sum += r.reward;
+    EXPECT_EQ(r.episode_done, t == 999);
+    if (r.episode_done) {
+      EXPECT_TRUE(r.truncated);
+      EXPECT_EQ(r.episode_length, 1000);
+      EXPECT_EQ(r.episode_return, sum);
+    }
+  }
+}
