@@ -132,7 +132,7 @@ const std::vector<Binding>& bindings() {
       KERB_D(eps, "Adam eps (negative: the preset's)"),
       KERB_D(weight_decay, "Adam L2 weight decay"),
       KERB_I(eval_every, "evaluate every N agent steps (0: only at the end)"),
-      KERB_I(eval_episodes, "episodes per evaluation (held-out tracks)"),
+      KERB_I(eval_episodes, "episodes per evaluation (held-out tracks or reset seeds)"),
       KERB_I(eval_seed, "first held-out evaluation seed"),
       KERB_I(checkpoint_every, "checkpoint every N agent steps"),
       KERB_S(fault, "deliberate breakage for the collapse tests: none | flip_advantage | no_truncation_bootstrap"),

@@ -597,8 +597,9 @@ struct Trainer::Impl {
     if (last_eval_step != global_step) run_eval();
     checkpoint();
     progress(elapsed() > 0 ? global_step / elapsed() : 0.0, true);  // the final line: the run's mean rate
-    std::cout << fmt::format("\nppo-train: done: {} steps in {:.1f} min; final eval {:.2f} over {} held-out tracks\n",
-                             global_step, elapsed() / 60, last_eval, cfg.eval_episodes);
+    std::cout << fmt::format("\nppo-train: done: {} steps in {:.1f} min; final eval {:.2f} over {} held-out {}\n",
+                             global_step, elapsed() / 60, last_eval, cfg.eval_episodes,
+                             cfg.env == "carracing" ? "tracks" : "episodes");
     return 0;
   }
 };

@@ -170,22 +170,26 @@ int cmd_bench(const ke::LocomotionConfig& cfg, int steps, int repeat, int envs, 
   std::cout << fmt::format("{}: env {:.0f} steps/s, bare mj_step x {} {:.0f} steps/s, env/bare time {:.3f} (best of {}, {} steps)\n",
                            name, steps / best_env, fs, steps / best_bare, best_env / best_bare, repeat, steps);
   if (envs > 0) {
+    // 1 thread and `threads` threads in alternating passes, so drift on this shared machine hits both.
     const std::vector<float> fa(actions.begin(), actions.begin() + static_cast<std::ptrdiff_t>(envs) * nu);
-    auto rate = [&](int t) {
-      ke::VectorEnv v(envs, [&](int) { return std::make_unique<ke::LocomotionEnv>(cfg); }, t);
-      v.reset(0);
-      const int rounds = std::max(1, steps / envs);
-      double best = 1e300;
-      for (int pass = 0; pass < repeat; ++pass) {
-        const auto t0 = Clock::now();
-        for (int s = 0; s < rounds; ++s) v.step(fa.data());
-        best = std::min(best, seconds_since(t0));
-      }
-      return static_cast<double>(rounds) * envs / best;
+    auto make = [&](int) { return std::make_unique<ke::LocomotionEnv>(cfg); };
+    ke::VectorEnv one(envs, make, 1), many(envs, make, threads);
+    one.reset(0);
+    many.reset(0);
+    const int rounds = std::max(1, steps / envs);
+    auto pass = [&](ke::VectorEnv& v) {
+      const auto t0 = Clock::now();
+      for (int s = 0; s < rounds; ++s) v.step(fa.data());
+      return seconds_since(t0);
     };
-    const double one = rate(1), many = rate(threads);
+    double best_one = 1e300, best_many = 1e300;
+    for (int p = 0; p < 2 * repeat; ++p) {
+      best_one = std::min(best_one, pass(one));
+      best_many = std::min(best_many, pass(many));
+    }
+    const double n = static_cast<double>(rounds) * envs;
     std::cout << fmt::format("{}: VectorEnv of {} envs: 1 thread {:.0f} steps/s, {} threads {:.0f} steps/s, {:.2f}x\n", name,
-                             envs, one, threads, many, many / one);
+                             envs, n / best_one, threads, n / best_many, best_one / best_many);
   }
   return 0;
 }

@@ -52,8 +52,9 @@ int main(int argc, char** argv) {
     const std::string text = j.dump(2) + "\n";
     std::cout << text;
     if (!out.empty()) kerb::env::write_file_atomic(out, text);
-    std::cerr << fmt::format("ppo-eval: {:.2f} +- {:.2f} over {} episodes, lap finished {:.0f}%\n", r.mean(), r.std(),
-                             r.returns.size(), 100 * r.lap_rate());
+    std::cerr << fmt::format("ppo-eval: {:.2f} +- {:.2f} over {} episodes", r.mean(), r.std(), r.returns.size());
+    if (cfg.env == "carracing") std::cerr << fmt::format(", lap finished {:.0f}%", 100 * r.lap_rate());
+    std::cerr << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "ppo-eval: " << e.what() << "\n";

@@ -14,13 +14,14 @@
   </default>
 
   <asset>
+    <texture type="skybox" builtin="gradient" width="64" height="64" rgb1="0.65 0.75 0.85" rgb2="0.2 0.25 0.3"/>
     <texture name="grid" type="2d" builtin="checker" width="64" height="64" rgb1="0.25 0.3 0.35" rgb2="0.45 0.5 0.55"/>
     <material name="ground" texture="grid" texrepeat="60 60"/>
   </asset>
 
   <worldbody>
     <light directional="true" pos="0 0 1.3" dir="0 0 -1.3" diffuse="1 1 1" specular="0.1 0.1 0.1"/>
-    <geom name="floor" type="plane" pos="0 0 0" size="40 40 40" conaffinity="1" condim="3" material="ground"/>
+    <geom name="floor" type="plane" pos="0 0 0" size="40 40 40" conaffinity="1" condim="3" material="ground" rgba="1 1 1 1"/>
 
     <body name="torso" pos="0 0 0.75">
       <camera name="side" mode="trackcom" pos="0 -3 0.3" xyaxes="1 0 0 0 0 1"/>

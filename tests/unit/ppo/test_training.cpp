@@ -97,3 +97,27 @@ TEST(Training, PendulumImprovesAndResumesBitForBit) {
   }
   fs::remove_all(root);
 }
+
+// The same on a MuJoCo task: the state-based recipe learns Hopper in 40K steps (three seeds scored
+// 291-338 here; a random policy scores ~20), and a resumed run rebuilds the physics from the
+// checkpoint exactly.
+TEST(Training, HopperLearnsAndResumesBitForBit) {
+  PpoConfig c = defaults_for("hopper");
+  c.total_steps = 40960;
+  c.eval_every = 8192;
+  c.eval_episodes = 5;
+  c.checkpoint_every = 8192;
+  const fs::path root = fs::temp_directory_path() / "kerb_training_test_hopper";
+  fs::remove_all(root);
+  const fs::path a = root / "straight", b = root / "paused";
+  ASSERT_EQ(Trainer(c, a.string(), {"test"}).run(false), 0);
+  const auto means = eval_means(a);
+  ASSERT_EQ(means.size(), 5u);
+  EXPECT_GT(means.back(), 200.0) << "first eval " << means.front() << ", last " << means.back();
+  EXPECT_GT(means.back(), means.front() + 100.0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(false, 20000), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(true), 0);
+  EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
+  EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));
+  fs::remove_all(root);
+}
