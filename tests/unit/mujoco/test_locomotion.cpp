@@ -7,9 +7,11 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "env/mujoco/locomotion.h"
 #include "env/mujoco/locomotion_env.h"
+#include "env/mujoco/offscreen.h"
 #include "mujoco_vectors.h"
 
 namespace ke = kerb::env;
@@ -309,4 +311,26 @@ TEST(LocomotionEnv, FloatObservationsAndEpisodeStatistics) {
       EXPECT_EQ(r.episode_return, sum);
     }
   }
+}
+
+TEST(Offscreen, RendersTheRobotAndFollowsItsMotion) {
+  ke::Locomotion env(ke::LocomotionConfig::defaults(ke::LocomotionTask::kHopper));
+  env.reset(0);
+  ke::OffscreenRenderer camera(env.mutable_model(), 160, 120);
+  const cv::Mat first = camera.render(env.mutable_data(), ke::chase_camera(ke::LocomotionTask::kHopper)).clone();
+  ASSERT_EQ(first.rows, 120);
+  ASSERT_EQ(first.cols, 160);
+  ASSERT_EQ(first.type(), CV_8UC3);
+  // The robot's orange (0.85, 0.55, 0.3 before lighting): red well above blue, in the middle columns.
+  int orange = 0;
+  for (int y = 0; y < first.rows; ++y)
+    for (int x = 0; x < first.cols; ++x) {
+      const auto p = first.at<cv::Vec3b>(y, x);
+      orange += p[0] > p[2] + 60 && p[0] > 100;
+    }
+  EXPECT_GT(orange, 100);
+  const std::vector<double> a = {1.0, -1.0, 1.0};
+  for (int t = 0; t < 20; ++t) env.step(a.data());
+  const cv::Mat later = camera.render(env.mutable_data(), ke::chase_camera(ke::LocomotionTask::kHopper));
+  EXPECT_GT(cv::norm(first, later, cv::NORM_L1), 1000.0);  // the legs moved
 }
