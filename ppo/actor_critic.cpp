@@ -19,7 +19,7 @@ std::unique_ptr<nn::Sequential<float>> make_trunk(const env::EnvSpec& spec, cons
                               cfg.cnn_width));
   }
   auto net = std::make_unique<nn::Sequential<float>>(nn::Shape{static_cast<int>(spec.obs_size()), 1, 1});
-  for (int h : cfg.mlp_hidden) net->linear(h).activation("tanh");
+  for (int h : cfg.mlp_hidden) net->linear(h).activation(cfg.activation);
   net->finalize();
   return net;
 }
@@ -44,10 +44,15 @@ ActorCritic::ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg)
   head_pi_ = make_head(trunk_pi_->output_shape(), act_dim_);
   head_v_ = make_head(trunk_pi_->output_shape(), 1);
   // Initialise each part with its own seed stream, then move everything into one buffer.
-  trunk_pi_->init(nn::InitKind::kOrthogonal, std::sqrt(2.0), std::sqrt(2.0), cfg.seed * 4 + 0);
-  if (trunk_v_) trunk_v_->init(nn::InitKind::kOrthogonal, std::sqrt(2.0), std::sqrt(2.0), cfg.seed * 4 + 1);
-  head_pi_->init(nn::InitKind::kOrthogonal, 0.01, 0.01, cfg.seed * 4 + 2);
-  head_v_->init(nn::InitKind::kOrthogonal, 1.0, 1.0, cfg.seed * 4 + 3);
+  if (cfg.init == "lecun") {
+    for (auto [s, k] : {std::pair{trunk_pi_.get(), 0}, {trunk_v_.get(), 1}, {head_pi_.get(), 2}, {head_v_.get(), 3}})
+      if (s) s->init(nn::InitKind::kLecun, 1.0, 1.0, cfg.seed * 4 + k);
+  } else {
+    trunk_pi_->init(nn::InitKind::kOrthogonal, std::sqrt(2.0), std::sqrt(2.0), cfg.seed * 4 + 0);
+    if (trunk_v_) trunk_v_->init(nn::InitKind::kOrthogonal, std::sqrt(2.0), std::sqrt(2.0), cfg.seed * 4 + 1);
+    head_pi_->init(nn::InitKind::kOrthogonal, 0.01, 0.01, cfg.seed * 4 + 2);
+    head_v_->init(nn::InitKind::kOrthogonal, 1.0, 1.0, cfg.seed * 4 + 3);
+  }
   std::size_t n = trunk_pi_->num_params() + head_pi_->num_params() + head_v_->num_params();
   if (trunk_v_) n += trunk_v_->num_params();
   n += discrete_ ? 0 : act_dim_;

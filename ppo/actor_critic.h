@@ -3,7 +3,8 @@
 // shared by policy and value or one each, a policy head (Gaussian mean over normalised [-1, 1]
 // actions, or categorical logits), a value head, and a state-independent log std. All parameters
 // live in one flat buffer and all gradients in another, so one optimizer steps the whole model.
-// Orthogonal init: sqrt(2) for the trunk, 0.01 for the policy head, 1 for the value head.
+// Orthogonal init: sqrt(2) for the trunk, 0.01 for the policy head, 1 for the value head (CleanRL);
+// or LeCun normal for every layer (Dohare et al.'s recipe).
 #include <iosfwd>
 #include <memory>
 #include <span>

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -103,6 +105,9 @@ const std::vector<Binding>& bindings() {
       KERB_D(target_kl, "stop the update's epochs when approx KL exceeds this (0 off)"),
       KERB_B(norm_adv, "normalise advantages per minibatch"),
       KERB_B(scale_rewards, "divide rewards by the running std of discounted returns"),
+      KERB_D(reward_clip, "clip the (scaled) learner's reward to [-c, c] (0 off)"),
+      KERB_B(norm_obs, "normalise float observations by a running mean and variance (saved with the model)"),
+      KERB_D(obs_clip, "clip normalised observations to [-c, c]"),
       KERB_S(distribution, "continuous policy: gaussian (clipped outside) | tanh_gaussian (squashed)"),
       KERB_D(log_std_init, "initial log std of the Gaussian policy"),
       KERB_S(trunk, "network trunk: nature (CNN) | mlp"),
@@ -123,6 +128,8 @@ const std::vector<Binding>& bindings() {
          for (std::size_t i = 0; i < c.mlp_hidden.size(); ++i) s += (i ? ", " : "") + std::to_string(c.mlp_hidden[i]);
          return s + "]";
        }},
+      KERB_S(activation, "mlp trunk activation: tanh | relu"),
+      KERB_S(init, "weight init: orthogonal (CleanRL's gains) | lecun (N(0, 1/fan_in), zero bias)"),
       KERB_B(shared_trunk, "one trunk for policy and value (false: two)"),
       KERB_S(optimizer, "adam | adam_ppo | nonstationary_adam"),
       KERB_D(lr, "learning rate"),
@@ -213,6 +220,24 @@ void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string&
   }
 }
 
+std::vector<std::string> recipe_names() { return {"cleanrl", "dohare"}; }
+
+std::string recipe_path(const std::string& name) {
+  const auto names = recipe_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw std::invalid_argument("unknown recipe '" + name + "'; the recipes are cleanrl, dohare");
+  const char* dir = std::getenv("KERB_RECIPE_DIR");
+  return std::string(dir && *dir ? dir : KERB_RECIPE_DIR) + "/" + name + ".yaml";
+}
+
+std::string resolve_config_path(const std::string& arg) {
+  std::error_code ec;
+  if (std::filesystem::exists(arg, ec)) return arg;
+  const auto names = recipe_names();
+  if (std::find(names.begin(), names.end(), arg) != names.end()) return recipe_path(arg);
+  throw std::invalid_argument("cannot open config file '" + arg + "' (nor is it a recipe: cleanrl, dohare)");
+}
+
 void apply_yaml_file(PpoConfig& cfg, const std::string& path) {
   std::ifstream f(path);
   if (!f) throw std::invalid_argument("cannot open config file '" + path + "'");
@@ -249,6 +274,11 @@ void validate(const PpoConfig& c) {
        "must be gaussian or tanh_gaussian");
   need(c.log_std_init > -10 && c.log_std_init < 3, "log_std_init", "must be in (-10, 3)");
   need(c.trunk == "nature" || c.trunk == "mlp", "trunk", "must be nature or mlp");
+  need(c.activation == "tanh" || c.activation == "relu", "activation", "must be tanh or relu");
+  need(c.init == "orthogonal" || c.init == "lecun", "init", "must be orthogonal or lecun");
+  need(c.reward_clip >= 0, "reward_clip", "must be >= 0 (0 off)");
+  need(c.obs_clip > 0, "obs_clip", "must be > 0");
+  need(!c.norm_obs || c.env != "carracing", "norm_obs", "is for float observations; carracing's are pixels");
   need(c.cnn_width > 0 && c.cnn_width <= 4, "cnn_width", "must be in (0, 4]");
   need(c.hidden >= 1, "hidden", "must be >= 1");
   need(c.optimizer == "adam" || c.optimizer == "adam_ppo" || c.optimizer == "nonstationary_adam", "optimizer",

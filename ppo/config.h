@@ -12,7 +12,7 @@ namespace kerb::ppo {
 
 struct PpoConfig {
   // task
-  std::string env = "carracing";  // carracing | pendulum
+  std::string env = "carracing";  // carracing | pendulum | hopper | walker2d | halfcheetah | ant
   bool continuous = true;         // carracing only; false = the 5 discrete actions
   std::uint64_t seed = 1;
   long total_steps = 2'000'000;   // agent steps over all envs
@@ -39,6 +39,9 @@ struct PpoConfig {
   double target_kl = 0;     // 0 = no early stop
   bool norm_adv = true;
   bool scale_rewards = true;  // divide rewards by the running std of discounted returns
+  double reward_clip = 0;     // then clip them to [-c, c] (0 off)
+  bool norm_obs = false;      // running mean/variance normalisation of float observations
+  double obs_clip = 10;       // clip of normalised observations
   // policy
   std::string distribution = "gaussian";  // gaussian | tanh_gaussian (continuous); categorical is implied by discrete
   double log_std_init = -0.5;
@@ -47,6 +50,8 @@ struct PpoConfig {
   double cnn_width = 0.5;  // half-width Nature CNN: 4x fewer FLOPs, what 2 cores can train in an hour
   int hidden = 256;
   std::vector<int> mlp_hidden = {64, 64};
+  std::string activation = "tanh";  // mlp trunk: tanh | relu
+  std::string init = "orthogonal";  // orthogonal (gains sqrt 2, 0.01, 1) | lecun (every layer N(0, 1/fan_in))
   bool shared_trunk = true;
   // optimizer
   std::string optimizer = "adam_ppo";  // adam | adam_ppo | nonstationary_adam
@@ -81,7 +86,14 @@ void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string&
 void validate(const PpoConfig& cfg);
 // The resolved config as YAML (what --print-config prints and config.yaml stores).
 std::string to_yaml(const PpoConfig& cfg);
-// Defaults per task: pendulum gets an MLP recipe.
+// Defaults per task: pendulum and the MuJoCo tasks get MLP recipes.
 PpoConfig defaults_for(const std::string& env, bool continuous = true);
+
+// Named recipes: YAML files in ppo/recipes/ (cleanrl, dohare), or $KERB_RECIPE_DIR.
+std::vector<std::string> recipe_names();
+// The file of a recipe; throws naming the known recipes for an unknown one.
+std::string recipe_path(const std::string& name);
+// A --config argument: a file path as it is, or a recipe's name when no such file exists.
+std::string resolve_config_path(const std::string& arg);
 
 }  // namespace kerb::ppo

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <random>
 
@@ -58,14 +59,33 @@ void to_env_action(const env::EnvSpec& spec, const float* a, float* out) {
   }
 }
 
+Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
+  const auto probe = make_env(cfg, true);
+  Policy p;
+  p.model = std::make_unique<ActorCritic>(probe->spec(), cfg);
+  const std::string path = dir + "/model.bin";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("no model.bin in '" + dir + "'");
+  try {
+    p.model->load(in);
+    if (cfg.norm_obs) {
+      p.norm = std::make_unique<ObsNormalizer>(probe->spec().obs_size(), cfg.obs_clip);
+      p.norm->load(in);
+    }
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return p;
+}
+
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
-                    const std::string& video, bool stochastic, std::uint64_t sample_seed) {
+                    const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm) {
   std::mt19937_64 rng(sample_seed);
   std::normal_distribution<float> normal(0.f, 1.f);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   auto e = make_env(cfg, true);
   const env::EnvSpec& spec = e->spec();
-  std::vector<std::uint8_t> obs(spec.obs_bytes());
+  std::vector<std::uint8_t> obs(spec.obs_bytes()), seen(norm ? spec.obs_bytes() : 0);
   std::vector<float> act(std::max(1, spec.action_dim)), env_act(std::max(1, spec.action_dim));
   EvalResult res;
   for (int ep = 0; ep < episodes; ++ep) {
@@ -82,7 +102,8 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
       rec = std::make_unique<env::VideoRecorder>(video, kRobotVideoSize, kRobotVideoSize, 1.0 / robot->task().dt());
     }
     while (true) {
-      model.load_obs(obs.data(), 1);
+      if (norm) norm->normalize(reinterpret_cast<const float*>(obs.data()), reinterpret_cast<float*>(seen.data()));
+      model.load_obs(norm ? seen.data() : obs.data(), 1);
       model.forward(false);
       const float* row = model.policy_out().row(0).data();
       if (spec.discrete()) {

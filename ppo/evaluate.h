@@ -10,6 +10,7 @@
 #include "env/core/env.h"
 #include "ppo/actor_critic.h"
 #include "ppo/config.h"
+#include "ppo/obs_normalizer.h"
 
 namespace kerb::ppo {
 
@@ -29,7 +30,17 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation);
 void to_env_action(const env::EnvSpec& spec, const float* a, float* out);
 
 // Episodes on seeds seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first episode.
+// norm: the run's observation normaliser, applied frozen (nullptr: observations as the env gives them).
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
-                    const std::string& video = "", bool stochastic = false, std::uint64_t sample_seed = 0);
+                    const std::string& video = "", bool stochastic = false, std::uint64_t sample_seed = 0,
+                    const ObsNormalizer* norm = nullptr);
+
+// A trained policy as a run directory holds it: model.bin's weights and, with norm_obs, the
+// normaliser saved after them. Throws naming the file and what is wrong.
+struct Policy {
+  std::unique_ptr<ActorCritic> model;
+  std::unique_ptr<ObsNormalizer> norm;
+};
+Policy load_policy(const std::string& dir, const PpoConfig& cfg);
 
 }  // namespace kerb::ppo

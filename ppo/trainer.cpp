@@ -31,6 +31,7 @@
 #include "ppo/evaluate.h"
 #include "ppo/gae.h"
 #include "ppo/loss.h"
+#include "ppo/obs_normalizer.h"
 #include "ppo/csv_table.h"
 #include "ppo/plot.h"
 #include "ppo/provenance.h"
@@ -112,6 +113,9 @@ struct Trainer::Impl {
   // reward scaling
   std::vector<double> disc_ret;
   RunningStd ret_std;
+  // observation normalisation: the normalised current and final observations the learner sees
+  std::unique_ptr<ObsNormalizer> obs_norm;
+  std::vector<std::uint8_t> norm_obs, norm_final;
   // counters
   long update = 0, global_step = 0, episodes = 0, next_eval = 0, next_ckpt = 0;
   double elapsed_before = 0;
@@ -148,6 +152,12 @@ struct Trainer::Impl {
     trunc.assign(static_cast<std::size_t>(N) * T, 0);
     env_actions.assign(static_cast<std::size_t>(N) * aw, 0.f);
     disc_ret.assign(N, 0.0);
+    if (cfg.norm_obs) {
+      if (spec.obs_type != env::ObsType::kF32) throw std::invalid_argument("config key 'norm_obs' needs float observations");
+      obs_norm = std::make_unique<ObsNormalizer>(spec.obs_size(), cfg.obs_clip);
+      norm_obs.assign(ob * N, 0);
+      norm_final.assign(ob * N, 0);
+    }
     rng.seed(cfg.seed * 1000003 + 17);
   }
 
@@ -186,6 +196,29 @@ struct Trainer::Impl {
     std::ofstream f(path, std::ios::app);
     f << line;
     if (!f) throw std::runtime_error("cannot append to '" + path + "' (disk full?)");
+  }
+
+  // The observations the learner sees: the envs' own, or normalised copies.
+  const std::uint8_t* current_obs() const { return obs_norm ? norm_obs.data() : envs->obs(); }
+  const std::uint8_t* final_obs(int i) const { return obs_norm ? norm_final.data() + ob * i : envs->final_obs(i); }
+
+  // After a reset (after_step false) or a step: counts each new observation into the normaliser
+  // (an ended episode's final one first, then the next episode's first, as a per-env wrapper sees
+  // them) and refreshes the normalised copies. count false only refreshes them (after a resume).
+  void observe(bool after_step, bool count) {
+    if (!obs_norm) return;
+    const std::size_t d = spec.obs_size();
+    for (int i = 0; i < N; ++i) {
+      const auto* o = reinterpret_cast<const float*>(envs->obs() + ob * i);
+      const bool ended = after_step && (envs->results()[i].terminated || envs->results()[i].truncated);
+      if (ended) {
+        const auto* f = reinterpret_cast<const float*>(envs->final_obs(i));
+        if (count) obs_norm->update(f);
+        obs_norm->normalize(f, reinterpret_cast<float*>(norm_final.data()) + d * i);
+      }
+      if (count) obs_norm->update(o);
+      obs_norm->normalize(o, reinterpret_cast<float*>(norm_obs.data()) + d * i);
+    }
   }
 
   double elapsed() const { return elapsed_before + std::chrono::duration<double>(clock_type::now() - start).count(); }
@@ -230,9 +263,10 @@ struct Trainer::Impl {
     std::vector<int> truncated_envs;
     for (int t = 0; t < T; ++t) {
       const std::size_t k0 = static_cast<std::size_t>(t) * N;
-      std::memcpy(obs.data() + k0 * ob, envs->obs(), ob * N);
+      std::memcpy(obs.data() + k0 * ob, current_obs(), ob * N);
       act(obs.data() + k0 * ob, actions.data() + k0 * aw, logp.data() + k0, values.data() + k0);
       envs->step(env_actions.data());
+      observe(true, true);
       global_step += N;
       truncated_envs.clear();
       for (int i = 0; i < N; ++i) {
@@ -243,6 +277,7 @@ struct Trainer::Impl {
           ret_std.update(disc_ret[i]);
           rew = r.reward / std::sqrt(ret_std.var + 1e-8);
         }
+        if (cfg.reward_clip > 0) rew = std::clamp(rew, -cfg.reward_clip, cfg.reward_clip);
         rewards[k0 + i] = static_cast<float>(rew);
         term[k0 + i] = r.terminated;
         trunc[k0 + i] = r.truncated && !r.terminated;
@@ -259,7 +294,7 @@ struct Trainer::Impl {
       if (!truncated_envs.empty()) {  // V(final observation) for the time-limit bootstrap
         std::vector<std::uint8_t> fo(ob * truncated_envs.size());
         for (std::size_t j = 0; j < truncated_envs.size(); ++j)
-          std::memcpy(fo.data() + j * ob, envs->final_obs(truncated_envs[j]), ob);
+          std::memcpy(fo.data() + j * ob, final_obs(truncated_envs[j]), ob);
         model->load_obs(fo.data(), static_cast<int>(truncated_envs.size()));
         model->forward(false);
         for (std::size_t j = 0; j < truncated_envs.size(); ++j)
@@ -310,7 +345,7 @@ struct Trainer::Impl {
 
   UpdateStats learn() {
     std::vector<float> last_v(N);
-    model->load_obs(envs->obs(), N);
+    model->load_obs(current_obs(), N);
     model->forward(false);
     for (int i = 0; i < N; ++i) last_v[i] = model->values()(i, 0);
     if (cfg.fault == "no_truncation_bootstrap")  // breakage: a time limit treated as a terminal state
@@ -412,7 +447,7 @@ struct Trainer::Impl {
   }
 
   void run_eval() {
-    const EvalResult e = evaluate(*model, cfg, cfg.eval_episodes, cfg.eval_seed);
+    const EvalResult e = evaluate(*model, cfg, cfg.eval_episodes, cfg.eval_seed, "", false, 0, obs_norm.get());
     last_eval = e.mean();
     last_eval_step = global_step;
     double mn = 1e300, mx = -1e300;
@@ -461,12 +496,14 @@ struct Trainer::Impl {
     for (double d : disc_ret) put(d);
     put(static_cast<std::uint64_t>(recent.size()));
     for (double d : recent) put(d);
+    if (obs_norm) obs_norm->save(out);
     model->save(out);
     opt->save_state(out);
     envs->save_state(out);
     env::write_file_atomic(dir + "/checkpoint.bin", out.str());
     std::ostringstream weights(std::ios::binary);
     model->save(weights);
+    if (obs_norm) obs_norm->save(weights);  // a policy on normalised inputs needs its normaliser
     env::write_file_atomic(dir + "/model.bin", weights.str());  // what ppo-eval and results/ use
   }
 
@@ -521,9 +558,11 @@ struct Trainer::Impl {
       recent.push_back(d);
     }
     try {
+      if (obs_norm) obs_norm->load(in);
       model->load(in);
       opt->load_state(in);
       envs->load_state(in);
+      observe(false, false);
     } catch (const std::runtime_error& e) {
       fail(e.what());
     }
@@ -536,7 +575,7 @@ struct Trainer::Impl {
     if (!force && std::chrono::duration<double>(now - last_print).count() < 10) return;
     last_print = now;
     const double frac = std::min(1.0, static_cast<double>(global_step) / cfg.total_steps);
-    const double eta = sps > 0 ? (cfg.total_steps - global_step) / sps : 0;
+    const double eta = sps > 0 ? std::max(0.0, (cfg.total_steps - global_step) / sps) : 0;
     const std::string line = fmt::format("step {:>9}/{} ({:5.1f}%) | {:6.0f} steps/s | return(20) {:8.2f} | eval {:8.2f} | ETA {:.0f} min",
                                          global_step, cfg.total_steps, 100 * frac, sps, recent_return(), last_eval, eta / 60);
     if (isatty(fileno(stdout))) {
@@ -555,6 +594,7 @@ struct Trainer::Impl {
       std::cout << fmt::format("resumed '{}' at update {} (step {})\n", dir, update, global_step);
     } else {
       envs->reset(cfg.seed * 1000);  // training tracks: seed*1000 + i + k*num_envs
+      observe(false, true);
       next_eval = cfg.eval_every;
       next_ckpt = cfg.checkpoint_every;
       open_logs(true);

@@ -54,6 +54,14 @@ void check_run_key(const YAML::Node& at, const std::string& path, const std::str
                    const std::string& value) {
   for (const auto& [owned, instead] : kStudyOwned)
     if (key == owned) fail(path, at, fmt::format("'{}' is set by the study; use '{}' instead", key, instead));
+  if (key == "recipe") {  // a named recipe's keys, applied before the other keys of the run
+    try {
+      ppo::recipe_path(value);
+    } catch (const std::invalid_argument& e) {
+      fail(path, at, fmt::format("in {}: {}", section, e.what()));
+    }
+    return;
+  }
   ppo::PpoConfig probe;
   try {
     ppo::set_key(probe, key, value);
@@ -321,13 +329,17 @@ ppo::PpoConfig resolve_run_config(const StudySpec& spec, const StudyConfig& conf
   std::string env = "carracing";
   bool continuous = true;
   for (const auto& [k, v] : config.overrides) {
+    if (k == "recipe") continue;
     ppo::PpoConfig probe;
     ppo::set_key(probe, k, v);
     if (k == "env") env = probe.env;
     if (k == "continuous") continuous = probe.continuous;
   }
   ppo::PpoConfig cfg = ppo::defaults_for(env, continuous);
-  for (const auto& [k, v] : config.overrides) ppo::set_key(cfg, k, v);
+  for (const auto& [k, v] : config.overrides)
+    if (k == "recipe") ppo::apply_yaml_file(cfg, ppo::recipe_path(v));
+  for (const auto& [k, v] : config.overrides)
+    if (k != "recipe") ppo::set_key(cfg, k, v);
   cfg.seed = seed;
   cfg.total_steps = spec.budget;
   if (spec.eval_every > 0) cfg.eval_every = spec.eval_every;

@@ -201,12 +201,8 @@ int cmd_record(const ke::LocomotionConfig& cfg, std::uint64_t seed, const std::s
     if (run.env != ke::locomotion_task_name(cfg.task))
       throw std::invalid_argument("the run in '" + checkpoint + "' trained on " + run.env + ", not " +
                                   ke::locomotion_task_name(cfg.task));
-    auto probe = kerb::ppo::make_env(run, true);
-    kerb::ppo::ActorCritic model(probe->spec(), run);
-    std::ifstream in(checkpoint + "/model.bin", std::ios::binary);
-    if (!in) throw std::runtime_error("no model.bin in '" + checkpoint + "'");
-    model.load(in);
-    const auto r = kerb::ppo::evaluate(model, run, 1, seed, out);
+    const kerb::ppo::Policy policy = kerb::ppo::load_policy(checkpoint, run);
+    const auto r = kerb::ppo::evaluate(*policy.model, run, 1, seed, out, false, 0, policy.norm.get());
     std::cerr << fmt::format("locomotion record: {} steps, return {:.1f}, written to {}\n", r.lengths[0], r.returns[0], out);
     return 0;
   }

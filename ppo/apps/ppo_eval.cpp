@@ -31,12 +31,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     const PpoConfig cfg = load_run_config(dir);
-    auto probe = make_env(cfg, true);
-    ActorCritic model(probe->spec(), cfg);
-    std::ifstream in(dir + "/model.bin", std::ios::binary);
-    if (!in) throw std::runtime_error("no model.bin in '" + dir + "'");
-    model.load(in);
-    const EvalResult r = evaluate(model, cfg, episodes, seed, video, stochastic, sample_seed);
+    const Policy policy = load_policy(dir, cfg);
+    const EvalResult r = evaluate(*policy.model, cfg, episodes, seed, video, stochastic, sample_seed, policy.norm.get());
     nlohmann::ordered_json j;
     j["checkpoint"] = dir;
     j["env"] = cfg.env;

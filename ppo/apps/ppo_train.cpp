@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_flag("--continuous", continuous, "CarRacing with continuous actions (the default)");
   app.add_flag("--discrete", discrete, "CarRacing with the 5 discrete actions");
   app.add_option("--env", env_name, "carracing (default) or pendulum");
-  app.add_option("--config", config_file, "YAML run config");
+  app.add_option("--config", config_file, "YAML run config, or a recipe's name: cleanrl, dohare");
   app.add_option("--set", sets, "override one key: --set lr=1e-4 (repeatable)");
   app.add_flag("--print-config", print_config, "print the resolved config and exit");
   app.add_option("--seed", seed, "run seed");
@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
       std::string env = env_name.empty() ? "carracing" : env_name;
       cfg = defaults_for(env, !discrete);
       if (!config_file.empty()) {
+        config_file = resolve_config_path(config_file);
         PpoConfig probe = cfg;
         apply_yaml_file(probe, config_file);
         if (probe.env != cfg.env && env_name.empty()) cfg = defaults_for(probe.env, !discrete);

@@ -46,6 +46,13 @@ void torch_default(T* w, std::size_t nw, T* b, std::size_t nb, int fan_in, std::
 }
 
 template <class T>
+void lecun(T* w, std::size_t nw, T* b, std::size_t nb, int fan_in, double gain, std::mt19937_64& rng) {
+  std::normal_distribution<double> nd(0.0, gain / std::sqrt(static_cast<double>(fan_in)));
+  for (std::size_t i = 0; i < nw; ++i) w[i] = static_cast<T>(nd(rng));
+  for (std::size_t i = 0; i < nb; ++i) b[i] = 0;
+}
+
+template <class T>
 class Linear final : public Layer<T> {
  public:
   Linear(Shape in, int out) : in_(in.size()), out_(out) {}
@@ -57,6 +64,8 @@ class Linear final : public Layer<T> {
     if (kind == InitKind::kOrthogonal) {
       orthogonal(p_, out_, in_, gain, rng);
       for (int i = 0; i < out_; ++i) p_[static_cast<std::size_t>(out_) * in_ + i] = 0;
+    } else if (kind == InitKind::kLecun) {
+      lecun(p_, static_cast<std::size_t>(out_) * in_, p_ + static_cast<std::size_t>(out_) * in_, out_, in_, gain, rng);
     } else {
       torch_default(p_, static_cast<std::size_t>(out_) * in_, p_ + static_cast<std::size_t>(out_) * in_, out_, in_, rng);
     }
@@ -147,6 +156,8 @@ class Conv2d final : public Layer<T> {
     if (kind == InitKind::kOrthogonal) {
       orthogonal(p_, o_, fan_in, gain, rng);
       for (int i = 0; i < o_; ++i) p_[wsize() + i] = 0;
+    } else if (kind == InitKind::kLecun) {
+      lecun(p_, wsize(), p_ + wsize(), o_, fan_in, gain, rng);
     } else {
       torch_default(p_, wsize(), p_ + wsize(), o_, fan_in, rng);
     }

@@ -28,7 +28,9 @@ struct Shape {
   bool operator==(const Shape&) const = default;
 };
 
-enum class InitKind { kOrthogonal, kTorchDefault };
+// kOrthogonal: orthogonal rows scaled by the gain, zero bias (CleanRL's layer_init). kTorchDefault:
+// PyTorch's U(+-1/sqrt(fan_in)) for weights and bias. kLecun: N(0, gain^2 / fan_in), zero bias.
+enum class InitKind { kOrthogonal, kTorchDefault, kLecun };
 
 template <class T>
 class Layer {
