@@ -182,6 +182,20 @@ TEST(Init, TorchDefaultIsUniformInOneOverSqrtFanIn) {
   EXPECT_GT(mx, 0.09);
 }
 
+TEST(Init, LecunIsNormalWithVarianceOneOverFanIn) {
+  Sequential<double> net(Shape{256, 1, 1});
+  net.linear(256);
+  net.finalize();
+  net.init(InitKind::kLecun, 1.0, 1.0, 5);
+  const std::size_t nw = 256 * 256;
+  double s = 0, s2 = 0;
+  for (std::size_t i = 0; i < nw; ++i) s += net.params()[i], s2 += net.params()[i] * net.params()[i];
+  const double mean = s / nw, var = s2 / nw - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 1e-3);
+  EXPECT_NEAR(var * 256, 1.0, 0.02);  // 65,536 draws: the sample variance is within ~1%
+  for (int i = 0; i < 256; ++i) EXPECT_EQ(net.params()[nw + i], 0.0);
+}
+
 TEST(Networks, InferenceModeGivesTheSameOutputAndRefusesBackward) {
   auto net = nature_cnn<float>(Shape{4, 84, 84}, 64, 0.5);
   net.init(InitKind::kOrthogonal, std::sqrt(2.0), 1.0, 4);

@@ -57,3 +57,33 @@ TEST(Config, LongsAcceptScientificAndUnderscores) {
   EXPECT_EQ(c.total_steps, 1000000);
   EXPECT_THROW(set_key(c, "total_steps", "1.5"), std::invalid_argument);
 }
+
+TEST(Config, RecipesAreFilesOfKnownKeys) {
+  for (const auto& name : recipe_names()) {
+    PpoConfig c = defaults_for("ant");
+    ASSERT_NO_THROW(apply_yaml_file(c, recipe_path(name))) << name;
+    EXPECT_NO_THROW(validate(c)) << name;
+    EXPECT_EQ(resolve_config_path(name), recipe_path(name));
+  }
+  PpoConfig c = defaults_for("hopper");
+  apply_yaml_file(c, recipe_path("dohare"));
+  EXPECT_EQ(c.mlp_hidden, (std::vector<int>{256, 256}));
+  EXPECT_EQ(c.activation, "relu");
+  EXPECT_EQ(c.init, "lecun");
+  EXPECT_EQ(c.minibatches, 16);
+  EXPECT_EQ(c.max_grad_norm, 0);
+  EXPECT_FALSE(c.norm_obs);
+  EXPECT_THROW(recipe_path("sb3"), std::invalid_argument);
+  try {
+    resolve_config_path("no-such-file.yaml");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cleanrl, dohare"), std::string::npos) << e.what();
+  }
+  PpoConfig bad = defaults_for("hopper");
+  set_key(bad, "activation", "sigmoid");
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+  PpoConfig pixels = defaults_for("carracing");
+  set_key(pixels, "norm_obs", "true");
+  EXPECT_THROW(validate(pixels), std::invalid_argument);
+}

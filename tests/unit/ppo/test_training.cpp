@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ppo/evaluate.h"
 #include "ppo/trainer.h"
 
 using namespace kerb::ppo;
@@ -98,11 +99,15 @@ TEST(Training, PendulumImprovesAndResumesBitForBit) {
   fs::remove_all(root);
 }
 
-// The same on a MuJoCo task: the state-based recipe learns Hopper in 40K steps (three seeds scored
-// 291-338 here; a random policy scores ~20), and a resumed run rebuilds the physics from the
-// checkpoint exactly.
+// The same on a MuJoCo task with the cleanrl recipe (observation normalisation included): the
+// recipe learns Hopper in 40K steps (three seeds scored 291-338 without normalisation here; a
+// random policy scores ~20), a resumed run rebuilds physics and normaliser from the checkpoint
+// exactly, and the policy ppo-eval loads (weights and frozen normaliser from model.bin) scores what
+// the run's own last evaluation scored.
 TEST(Training, HopperLearnsAndResumesBitForBit) {
   PpoConfig c = defaults_for("hopper");
+  apply_yaml_file(c, recipe_path("cleanrl"));
+  ASSERT_TRUE(c.norm_obs);
   c.total_steps = 40960;
   c.eval_every = 8192;
   c.eval_episodes = 5;
@@ -119,5 +124,22 @@ TEST(Training, HopperLearnsAndResumesBitForBit) {
   ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(true), 0);
   EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
   EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));
+
+  const Policy p = load_policy(a.string(), c);
+  ASSERT_TRUE(p.norm);
+  const EvalResult e = evaluate(*p.model, c, c.eval_episodes, c.eval_seed, "", false, 0, p.norm.get());
+  EXPECT_NEAR(e.mean(), means.back(), 1e-3);
+  const EvalResult raw = evaluate(*p.model, c, c.eval_episodes, c.eval_seed);
+  EXPECT_NE(raw.mean(), e.mean()) << "the normaliser made no difference";
+
+  // model.bin cut inside the normaliser is refused, naming the file.
+  const std::string m = read(a / "model.bin");
+  std::ofstream(a / "model.bin", std::ios::binary) << m.substr(0, m.size() - 20);
+  try {
+    load_policy(a.string(), c);
+    FAIL() << "a truncated normaliser was accepted";
+  } catch (const std::runtime_error& err) {
+    EXPECT_NE(std::string(err.what()).find("model.bin: observation normaliser is truncated"), std::string::npos) << err.what();
+  }
   fs::remove_all(root);
 }
