@@ -9,6 +9,7 @@ add_library(kerb_env
   core/file_io.cpp
   core/vector_env.cpp
   core/video.cpp
+  core/gif_palette.cpp
   carracing/track.cpp
   carracing/action.cpp
   carracing/car_dynamics.cpp

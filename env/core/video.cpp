@@ -1,5 +1,7 @@
 #include "env/core/video.h"
 
+#include <algorithm>
+#include <array>
 #include <stdexcept>
 
 #include <sys/stat.h>
@@ -9,18 +11,15 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "env/core/gif_palette.h"
+
 namespace kerb::env {
 
-namespace {
-constexpr int kR = 6, kG = 7, kB = 6;  // 252 colours
-std::uint8_t cube_index(const std::uint8_t* p) {
-  const int r = (p[0] * (kR - 1) + 127) / 255, g = (p[1] * (kG - 1) + 127) / 255, b = (p[2] * (kB - 1) + 127) / 255;
-  return static_cast<std::uint8_t>((r * kG + g) * kB + b);
-}
-}  // namespace
-
 struct VideoRecorder::Gif {
-  std::vector<std::vector<GifByteType>> frames;
+  std::string tmp;
+  GifFileType* file = nullptr;
+  bool ok = true;
+  int delay_cs = 2;
 };
 
 VideoRecorder::VideoRecorder(const std::string& path, int width, int height, double fps)
@@ -33,7 +32,21 @@ VideoRecorder::VideoRecorder(const std::string& path, int width, int height, dou
     mp4_ = std::make_unique<cv::VideoWriter>(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(w_, h_));
     if (!mp4_->isOpened()) throw std::runtime_error("cannot open '" + path + "' for MP4 writing");
   } else if (ends_with(".gif")) {
+    // Frames go to PATH.tmp as they come, each with its own palette, so memory does not grow with
+    // the episode; close() renames the finished file over PATH.
     gif_ = std::make_unique<Gif>();
+    gif_->tmp = path + ".tmp";
+    gif_->delay_cs = std::max(2, static_cast<int>(100.0 / fps_ + 0.5));
+    int err = 0;
+    gif_->file = EGifOpenFileName(gif_->tmp.c_str(), false, &err);
+    if (!gif_->file) throw std::runtime_error("cannot create '" + gif_->tmp + "': " + GifErrorString(err));
+    EGifSetGifVersion(gif_->file, true);
+    bool ok = EGifPutScreenDesc(gif_->file, w_, h_, 8, 0, nullptr) == GIF_OK;
+    unsigned char loop[3] = {1, 0, 0};  // Netscape loop extension: loop forever
+    ok = ok && EGifPutExtensionLeader(gif_->file, APPLICATION_EXT_FUNC_CODE) == GIF_OK &&
+         EGifPutExtensionBlock(gif_->file, 11, "NETSCAPE2.0") == GIF_OK && EGifPutExtensionBlock(gif_->file, 3, loop) == GIF_OK &&
+         EGifPutExtensionTrailer(gif_->file) == GIF_OK;
+    gif_->ok = ok;
   } else {
     throw std::invalid_argument("video path '" + path + "' must end in .mp4 or .gif");
   }
@@ -58,12 +71,22 @@ void VideoRecorder::add(const cv::Mat& rgb) {
     mp4_->write(bgr);
     return;
   }
-  std::vector<GifByteType> idx(static_cast<std::size_t>(w_) * h_);
-  for (int y = 0; y < h_; ++y) {
-    const std::uint8_t* row = rgb.ptr<std::uint8_t>(y);
-    for (int x = 0; x < w_; ++x) idx[static_cast<std::size_t>(y) * w_ + x] = cube_index(row + 3 * x);
+  if (!gif_->ok) return;  // reported by close()
+  const IndexedFrame f = quantize_frame(rgb);
+  ColorMapObject* cmap = GifMakeMapObject(256, nullptr);
+  for (int i = 0; i < 256; ++i) {
+    const auto c = i < static_cast<int>(f.palette.size()) ? f.palette[i] : std::array<std::uint8_t, 3>{0, 0, 0};
+    cmap->Colors[i] = GifColorType{c[0], c[1], c[2]};
   }
-  gif_->frames.push_back(std::move(idx));
+  GraphicsControlBlock gcb{DISPOSE_DO_NOT, false, gif_->delay_cs, NO_TRANSPARENT_COLOR};
+  GifByteType ext[4];
+  EGifGCBToExtension(&gcb, ext);
+  bool ok = EGifPutExtension(gif_->file, GRAPHICS_EXT_FUNC_CODE, 4, ext) == GIF_OK;
+  ok = ok && EGifPutImageDesc(gif_->file, 0, 0, w_, h_, false, cmap) == GIF_OK;
+  for (int y = 0; ok && y < h_; ++y)
+    ok = EGifPutLine(gif_->file, const_cast<GifByteType*>(f.index.data() + static_cast<std::size_t>(y) * w_), w_) == GIF_OK;
+  GifFreeMapObject(cmap);
+  gif_->ok = ok;
 }
 
 void VideoRecorder::close() {
@@ -74,35 +97,9 @@ void VideoRecorder::close() {
     return;
   }
   int err = 0;
-  const std::string tmp = path_ + ".tmp";
-  GifFileType* g = EGifOpenFileName(tmp.c_str(), false, &err);
-  if (!g) throw std::runtime_error("cannot create '" + tmp + "': " + GifErrorString(err));
-  ColorMapObject* cmap = GifMakeMapObject(256, nullptr);
-  for (int i = 0; i < 256; ++i) {
-    const int r = i / (kG * kB), gg = (i / kB) % kG, b = i % kB;
-    cmap->Colors[i] = i < kR * kG * kB ? GifColorType{static_cast<GifByteType>(r * 255 / (kR - 1)),
-                                                       static_cast<GifByteType>(gg * 255 / (kG - 1)),
-                                                       static_cast<GifByteType>(b * 255 / (kB - 1))}
-                                       : GifColorType{0, 0, 0};
-  }
-  EGifSetGifVersion(g, true);
-  bool ok = EGifPutScreenDesc(g, w_, h_, 8, 0, cmap) == GIF_OK;
-  // Netscape loop extension: loop forever.
-  unsigned char loop[3] = {1, 0, 0};
-  ok = ok && EGifPutExtensionLeader(g, APPLICATION_EXT_FUNC_CODE) == GIF_OK &&
-       EGifPutExtensionBlock(g, 11, "NETSCAPE2.0") == GIF_OK && EGifPutExtensionBlock(g, 3, loop) == GIF_OK &&
-       EGifPutExtensionTrailer(g) == GIF_OK;
-  const int delay_cs = std::max(2, static_cast<int>(100.0 / fps_ + 0.5));
-  for (auto& f : gif_->frames) {
-    GraphicsControlBlock gcb{DISPOSE_DO_NOT, false, delay_cs, NO_TRANSPARENT_COLOR};
-    GifByteType ext[4];
-    EGifGCBToExtension(&gcb, ext);
-    ok = ok && EGifPutExtension(g, GRAPHICS_EXT_FUNC_CODE, 4, ext) == GIF_OK;
-    ok = ok && EGifPutImageDesc(g, 0, 0, w_, h_, false, nullptr) == GIF_OK;
-    for (int y = 0; ok && y < h_; ++y) ok = EGifPutLine(g, f.data() + static_cast<std::size_t>(y) * w_, w_) == GIF_OK;
-  }
-  GifFreeMapObject(cmap);
-  if (EGifCloseFile(g, &err) != GIF_OK) ok = false;
+  bool ok = gif_->ok;
+  if (EGifCloseFile(gif_->file, &err) != GIF_OK) ok = false;
+  const std::string tmp = gif_->tmp;
   gif_.reset();
   ::chmod(tmp.c_str(), 0644);  // giflib creates the file 0600
   if (!ok || std::rename(tmp.c_str(), path_.c_str()) != 0) {

@@ -1,7 +1,7 @@
 #pragma once
-// Recording episodes: MP4 through OpenCV's video writer and animated GIF through giflib (a fixed
-// 6x7x6 colour cube, so frames need no per-frame palette), plus a contact sheet of what the agent
-// sees after preprocessing — the quickest way to debug the pipeline.
+// Recording episodes: MP4 through OpenCV's video writer and animated GIF through giflib (each frame
+// with its own palette of the frame's colours: gif_palette.h), plus a contact sheet of what the
+// agent sees after preprocessing — the quickest way to debug the pipeline.
 #include <memory>
 #include <string>
 #include <vector>
