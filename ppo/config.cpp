@@ -309,38 +309,30 @@ PpoConfig defaults_for(const std::string& env, bool continuous) {
   PpoConfig c;
   c.env = env;
   c.continuous = continuous;
-  if (is_locomotion(env)) {
-    // CleanRL's ppo_continuous_action: one env, 2048-step rollouts, 32 minibatches, 10 epochs,
-    // lr 3e-4 annealed, separate 64x64 actor and critic, log std 0.
+  if (is_locomotion(env) || env == "pendulum") {
+    // CleanRL's continuous-control layout: separate 64x64 actor and critic, 10 epochs of 32
+    // minibatches, log std from 0, 1M steps.
     c.trunk = "mlp";
     c.mlp_hidden = {64, 64};
     c.shared_trunk = false;
     c.total_steps = 1'000'000;
+    c.epochs = 10;
+    c.minibatches = 32;
+    c.log_std_init = 0.0;
+    c.eval_every = 50'000;
+  }
+  if (is_locomotion(env)) {  // and CleanRL's one env of 2048 steps at lr 3e-4
     c.num_envs = 1;
     c.threads = 1;
     c.rollout_steps = 2048;
-    c.epochs = 10;
-    c.minibatches = 32;
     c.lr = 3e-4;
-    c.log_std_init = 0.0;
-    c.eval_every = 50'000;
     c.eval_episodes = 10;
     c.checkpoint_every = 100'000;
   }
-  if (env == "pendulum") {
-    // CleanRL's continuous recipe, shortened rollouts with more envs.
-    c.trunk = "mlp";
-    c.mlp_hidden = {64, 64};
-    c.shared_trunk = false;
-    c.total_steps = 1'000'000;
+  if (env == "pendulum") {  // shortened rollouts with more envs
     c.num_envs = 8;
     c.rollout_steps = 256;
-    c.epochs = 10;
-    c.minibatches = 32;
     c.lr = 1e-3;
-    c.log_std_init = 0.0;
-    c.gae_lambda = 0.95;
-    c.eval_every = 50'000;
     c.eval_episodes = 20;
     c.checkpoint_every = 200'000;
   }

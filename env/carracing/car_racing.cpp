@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <stdexcept>
 
 #include <box2d/box2d.h>
@@ -102,14 +101,7 @@ void CarRacing::build_world() {
 }
 
 const cv::Mat& CarRacing::reset(std::optional<std::uint64_t> seed, ResetOptions options) {
-  if (seed) {
-    rng_.seed_with(*seed);
-    seeded_ = true;
-  } else if (!seeded_) {
-    std::random_device rd;
-    rng_.seed_with((static_cast<std::uint64_t>(rd()) << 32) | rd());
-    seeded_ = true;
-  }
+  rng_.reseed_for_reset(seed);
   reward_ = prev_reward_ = 0;
   tile_visited_count_ = 0;
   t_ = 0;

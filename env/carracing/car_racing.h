@@ -94,7 +94,6 @@ class CarRacing {
 
   CarRacingConfig cfg_;
   NumpyRng rng_;
-  bool seeded_ = false;
   std::optional<Track> custom_track_;
   Track track_;
   std::vector<Tile> tiles_;

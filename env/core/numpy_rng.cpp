@@ -1,6 +1,7 @@
 #include "env/core/numpy_rng.h"
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "env/core/ziggurat_tables.h"
@@ -100,6 +101,16 @@ std::uint32_t NumpyRng::next_uint32() {
   s_.uinteger = static_cast<std::uint32_t>(u >> 32);
   s_.has_uint32 = true;
   return static_cast<std::uint32_t>(u & 0xFFFFFFFFu);
+}
+
+void NumpyRng::reseed_for_reset(std::optional<std::uint64_t> seed) {
+  if (seed) {
+    seed_with(*seed);
+  } else if (!seeded_) {
+    std::random_device rd;
+    seed_with((static_cast<std::uint64_t>(rd()) << 32) | rd());
+  }
+  seeded_ = true;
 }
 
 double NumpyRng::random() { return static_cast<double>(next_uint64() >> 11) * 0x1p-53; }

@@ -5,6 +5,7 @@
 // This file is compiled with -ffp-contract=off: a fused multiply-add in uniform() changes ~15% of draws.
 #include <array>
 #include <cstdint>
+#include <optional>
 
 namespace kerb::env {
 __extension__ using uint128 = unsigned __int128;  // GCC/Clang 128-bit integer (PCG64 state)
@@ -16,6 +17,9 @@ class NumpyRng {
  public:
   explicit NumpyRng(std::uint64_t seed = 0) { seed_with(seed); }
   void seed_with(std::uint64_t seed);
+  // What Gymnasium's Env.reset(seed=...) does to np_random: a seed reseeds; no seed continues the
+  // stream, which is seeded from the OS the first time.
+  void reseed_for_reset(std::optional<std::uint64_t> seed);
 
   std::uint64_t next_uint64();
   std::uint32_t next_uint32();
@@ -31,10 +35,11 @@ class NumpyRng {
     std::uint32_t uinteger = 0;
   };
   const State& state() const { return s_; }
-  void set_state(const State& s) { s_ = s; }
+  void set_state(const State& s) { s_ = s, seeded_ = true; }
 
  private:
   State s_;
+  bool seeded_ = false;  // by reseed_for_reset or set_state
 };
 
 // SeedSequence(seed).generate_state(4, uint64), exposed for tests against numpy's vectors.

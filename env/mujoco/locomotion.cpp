@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <stdexcept>
 
 #include "env/core/numpy_sum.h"
@@ -148,13 +147,7 @@ double Locomotion::y_position() const {
 }
 
 const std::vector<double>& Locomotion::reset(std::optional<std::uint64_t> seed) {
-  if (seed) {
-    rng_.seed_with(*seed);
-  } else if (!seeded_) {
-    std::random_device rd;
-    rng_.seed_with((static_cast<std::uint64_t>(rd()) << 32) | rd());
-  }
-  seeded_ = true;
+  rng_.reseed_for_reset(seed);
   mjModel* m = model_.model();
   mjData* d = model_.data();
   if (friction_pending_ != friction_applied_) {

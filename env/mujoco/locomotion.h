@@ -119,7 +119,6 @@ class Locomotion {
   LocomotionConfig cfg_;
   MujocoModel model_;
   NumpyRng rng_;
-  bool seeded_ = false;
   int frame_skip_ = 1;
   double dt_ = 0;
   int torso_ = -1;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 
 namespace kerb::env {
@@ -36,13 +35,7 @@ void Pendulum::write_obs(void* obs) const {
 }
 
 void Pendulum::reset(std::optional<std::uint64_t> seed, void* obs) {
-  if (seed) {
-    rng_.seed_with(*seed);
-  } else if (!seeded_) {
-    std::random_device rd;
-    rng_.seed_with((static_cast<std::uint64_t>(rd()) << 32) | rd());
-  }
-  seeded_ = true;
+  rng_.reseed_for_reset(seed);
   th_ = rng_.uniform(-kPi, kPi);
   thdot_ = rng_.uniform(-1.0, 1.0);
   steps_ = 0;

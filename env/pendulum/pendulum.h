@@ -23,7 +23,6 @@ class Pendulum final : public Env {
   void write_obs(void* obs) const;
   EnvSpec spec_;
   NumpyRng rng_;
-  bool seeded_ = false;
   double th_ = 0, thdot_ = 0;
   int steps_ = 0;
   double episode_return_ = 0;

@@ -7,30 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include "../cli_run.h"
 #include "vectors.h"
 
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out;
-};
+using kerb::test::CliRun;
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(KERB_CARRACING_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  return {pclose(p), out};
-}
-
-std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / "kerb_cli_test";
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
+CliRun run(const std::string& args) { return kerb::test::run_cli(KERB_CARRACING_BIN, args); }
+std::filesystem::path scratch(const std::string& name) { return kerb::test::scratch_file("kerb_cli_test", name); }
 
 }  // namespace
 

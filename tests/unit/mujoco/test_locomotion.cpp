@@ -27,6 +27,26 @@ long first_difference(const std::vector<double>& a, const std::vector<double>& b
   return -1;
 }
 
+// One step against Gymnasium's: obs, reward, the flags, and whichever info terms the reference
+// holds (the scripted runs keep them beside the step, the seeded ones in Gymnasium's info dict).
+void expect_step(const ke::Locomotion& env, const ke::LocomotionStep& r, const nlohmann::json& s,
+                 const nlohmann::json& info) {
+  const int step = s["t"].get<int>();
+  ASSERT_EQ(first_difference(env.observation(), kt::doubles(s["obs"])), -1) << "obs at step " << step;
+  ASSERT_EQ(r.reward, s["reward"].get<double>()) << "step " << step;
+  ASSERT_EQ(r.terminated, s["terminated"].get<bool>()) << "step " << step;
+  ASSERT_EQ(r.truncated, s["truncated"].get<bool>()) << "step " << step;
+  const std::pair<const char*, double> terms[] = {
+      {"x_position", r.info.x_position}, {"x_velocity", r.info.x_velocity},   {"y_position", r.info.y_position},
+      {"y_velocity", r.info.y_velocity}, {"reward_forward", r.info.reward_forward}, {"reward_run", r.info.reward_forward},
+      {"reward_ctrl", r.info.reward_ctrl}, {"reward_survive", r.info.reward_survive}};
+  for (const auto& [key, value] : terms) {
+    if (info.contains(key)) {
+      ASSERT_EQ(value, info[key].get<double>()) << key << " at step " << step;
+    }
+  }
+}
+
 ke::LocomotionConfig noiseless(ke::LocomotionTask task) {
   auto cfg = ke::LocomotionConfig::defaults(task);
   cfg.reset_noise_scale = 0;
@@ -70,23 +90,11 @@ TEST(Locomotion, ScriptedRunsAreGymnasiumsBitForBit) {
     for (const auto& s : steps) {
       const auto action = kt::doubles(s["action"]);
       const ke::LocomotionStep r = env.step(action.data());
-      const int step = s["t"].get<int>();
-      ASSERT_EQ(first_difference(env.observation(), kt::doubles(s["obs"])), -1) << "obs at step " << step;
-      ASSERT_EQ(r.reward, s["reward"].get<double>()) << "step " << step;
-      ASSERT_EQ(r.terminated, s["terminated"].get<bool>()) << "step " << step;
-      ASSERT_EQ(r.truncated, s["truncated"].get<bool>()) << "step " << step;
-      ASSERT_EQ(r.info.x_position, s["x_position"].get<double>()) << "step " << step;
-      ASSERT_EQ(r.info.x_velocity, s["x_velocity"].get<double>()) << "step " << step;
-      ASSERT_EQ(r.info.reward_forward, s["reward_forward"].get<double>()) << "step " << step;
-      ASSERT_EQ(r.info.reward_ctrl, s["reward_ctrl"].get<double>()) << "step " << step;
-      if (s.contains("reward_survive")) {
-        ASSERT_EQ(r.info.reward_survive, s["reward_survive"].get<double>());
-      }
-      if (s.contains("y_position")) {
-        ASSERT_EQ(r.info.y_position, s["y_position"].get<double>()) << "step " << step;
-        ASSERT_EQ(r.info.y_velocity, s["y_velocity"].get<double>()) << "step " << step;
-        ASSERT_EQ(env.data()->qpos[0], s["qpos_x"].get<double>()) << "step " << step;
-        ASSERT_EQ(env.data()->qpos[1], s["qpos_y"].get<double>()) << "step " << step;
+      expect_step(env, r, s, s);
+      if (HasFatalFailure()) return;
+      if (s.contains("qpos_x")) {
+        ASSERT_EQ(env.data()->qpos[0], s["qpos_x"].get<double>()) << "step " << s["t"];
+        ASSERT_EQ(env.data()->qpos[1], s["qpos_y"].get<double>()) << "step " << s["t"];
       }
       ++n;
       if (r.terminated || r.truncated) break;
@@ -115,29 +123,8 @@ TEST(Locomotion, SeededResetsAndStepsAreGymnasiumsBitForBit) {
       for (const auto& s : run["steps"]) {
         const auto action = kt::doubles(s["action"]);
         const ke::LocomotionStep r = env.step(action.data());
-        const int step = s["t"].get<int>();
-        ASSERT_EQ(first_difference(env.observation(), kt::doubles(s["obs"])), -1) << "obs at step " << step;
-        ASSERT_EQ(r.reward, s["reward"].get<double>()) << "step " << step;
-        ASSERT_EQ(r.terminated, s["terminated"].get<bool>()) << "step " << step;
-        ASSERT_EQ(r.truncated, s["truncated"].get<bool>()) << "step " << step;
-        const auto& info = s["info"];
-        ASSERT_EQ(r.info.x_position, info["x_position"].get<double>()) << "step " << step;
-        ASSERT_EQ(r.info.x_velocity, info["x_velocity"].get<double>()) << "step " << step;
-        if (info.contains("y_velocity")) {
-          ASSERT_EQ(r.info.y_velocity, info["y_velocity"].get<double>());
-        }
-        if (info.contains("reward_run")) {
-          ASSERT_EQ(r.info.reward_forward, info["reward_run"].get<double>());
-        }
-        if (info.contains("reward_forward")) {
-          ASSERT_EQ(r.info.reward_forward, info["reward_forward"].get<double>());
-        }
-        if (info.contains("reward_ctrl")) {
-          ASSERT_EQ(r.info.reward_ctrl, info["reward_ctrl"].get<double>());
-        }
-        if (info.contains("reward_survive")) {
-          ASSERT_EQ(r.info.reward_survive, info["reward_survive"].get<double>());
-        }
+        expect_step(env, r, s, s["info"]);
+        if (HasFatalFailure()) return;
         ++n;
         if (r.terminated || r.truncated) break;
       }

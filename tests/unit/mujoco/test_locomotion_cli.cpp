@@ -7,32 +7,17 @@
 
 #include <gtest/gtest.h>
 
+#include "../cli_run.h"
 #include "mujoco_vectors.h"
 
 namespace kt = kerb::test;
 
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out;
-};
+using kerb::test::CliRun;
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(KERB_LOCOMOTION_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  return {pclose(p), out};
-}
-
-std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / "kerb_locomotion_cli_test";
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
+CliRun run(const std::string& args) { return kerb::test::run_cli(KERB_LOCOMOTION_BIN, args); }
+std::filesystem::path scratch(const std::string& name) { return kerb::test::scratch_file("kerb_locomotion_cli_test", name); }
 
 // The scripted Hopper actions of the reference run, as the CSV replay reads.
 std::filesystem::path hopper_actions() {
