@@ -54,6 +54,18 @@ optim::AdamConfig adam_config(const PpoConfig& c) {
   return a;
 }
 
+// A run begun by an older Kerb has an updates.csv without the timing columns added since; its
+// header and rows gain them (empty in the old rows), so resumed rows line up with the header.
+void add_timing_columns(const std::string& path) {
+  if (!fs::exists(path)) return;
+  std::ifstream f(path);
+  std::string line, out;
+  if (!std::getline(f, line) || line.find(",rollout_s,learn_s") != std::string::npos) return;
+  out = line + ",rollout_s,learn_s\n";
+  while (std::getline(f, line)) out += line + ",,\n";
+  env::write_file_atomic(path, out);
+}
+
 // Keeps the header and the rows whose first column (the update) is <= last_update.
 void truncate_rows(const std::string& path, long last_update, bool jsonl) {
   if (!fs::exists(path)) return;
@@ -119,6 +131,7 @@ struct Trainer::Impl {
   // counters
   long update = 0, global_step = 0, episodes = 0, next_eval = 0, next_ckpt = 0;
   double elapsed_before = 0;
+  double rollout_total = 0, learn_total = 0;  // seconds in collect() and learn() this session
   std::deque<double> recent;
   double last_eval = NAN;
   long last_eval_step = -1;
@@ -186,7 +199,7 @@ struct Trainer::Impl {
     env::write_file_atomic(dir + "/updates.csv",
                            "update,step,time_s,steps_per_s,lr,policy_loss,value_loss,entropy,approx_kl,clip_frac,"
                            "explained_variance,grad_norm,update_norm,max_step_over_lr,frac_step_exceeds_lr,"
-                           "epochs_done,recent_return,episodes\n");
+                           "epochs_done,recent_return,episodes,rollout_s,learn_s\n");
     env::write_file_atomic(dir + "/updates.jsonl", "");
     env::write_file_atomic(dir + "/episodes.csv", "update,step,env,return,length,lap_finished\n");
     env::write_file_atomic(dir + "/eval.csv", "update,step,mean,std,min,max,lap_rate,episodes\n");
@@ -425,15 +438,15 @@ struct Trainer::Impl {
     return std::accumulate(recent.begin(), recent.end(), 0.0) / recent.size();
   }
 
-  void log_update(const UpdateStats& s, double sps) {
+  void log_update(const UpdateStats& s, double sps, double rollout_s, double learn_s) {
     const double time = elapsed();
     const auto& l = s.loss;
     append(dir + "/updates.csv",
            fmt::format("{},{},{:.2f},{:.1f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},"
-                       "{:.4f},{}\n",
+                       "{:.4f},{},{:.4f},{:.4f}\n",
                        update, global_step, time, sps, opt->lr(), l.policy_loss, l.value_loss, l.entropy, l.approx_kl,
                        l.clip_frac, s.explained_var, s.grad_norm, s.diag.update_norm, s.diag.max_step_over_lr,
-                       s.diag.frac_step_exceeds_lr, s.epochs_done, recent_return(), episodes));
+                       s.diag.frac_step_exceeds_lr, s.epochs_done, recent_return(), episodes, rollout_s, learn_s));
     auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); };
     append(dir + "/updates.jsonl",
            fmt::format("{{\"update\":{},\"step\":{},\"time_s\":{:.2f},\"steps_per_s\":{:.1f},\"lr\":{},\"policy_loss\":{},"
@@ -567,6 +580,7 @@ struct Trainer::Impl {
       fail(e.what());
     }
     for (const char* f : {"/updates.csv", "/episodes.csv", "/eval.csv"}) truncate_rows(dir + f, update, false);
+    add_timing_columns(dir + "/updates.csv");
     truncate_rows(dir + "/updates.jsonl", update, true);
   }
 
@@ -608,7 +622,9 @@ struct Trainer::Impl {
       const auto t0 = clock_type::now();
       opt->set_lr(std::max(sched.at(update), 1e-12));
       collect();
+      const auto t1 = clock_type::now();
       const UpdateStats st = learn();
+      const auto t2 = clock_type::now();
       if (st.nonfinite) {
         std::cerr << "\nppo-train: stopped: non-finite " << st.nonfinite_what
                   << ". The last good checkpoint is kept in " << dir << "/checkpoint.bin; lower lr or max_grad_norm "
@@ -617,7 +633,10 @@ struct Trainer::Impl {
       }
       ++update;
       const double sps = static_cast<double>(N) * T / std::chrono::duration<double>(clock_type::now() - t0).count();
-      log_update(st, sps);
+      const double rollout_s = std::chrono::duration<double>(t1 - t0).count();
+      const double learn_s = std::chrono::duration<double>(t2 - t1).count();
+      rollout_total += rollout_s, learn_total += learn_s;
+      log_update(st, sps, rollout_s, learn_s);
       if (cfg.eval_every > 0 && global_step >= next_eval) {
         run_eval();
         while (next_eval <= global_step) next_eval += cfg.eval_every;
@@ -640,6 +659,12 @@ struct Trainer::Impl {
     std::cout << fmt::format("\nppo-train: done: {} steps in {:.1f} min; final eval {:.2f} over {} held-out {}\n",
                              global_step, elapsed() / 60, last_eval, cfg.eval_episodes,
                              cfg.env == "carracing" ? "tracks" : "episodes");
+    const double session = std::chrono::duration<double>(clock_type::now() - start).count();
+    if (session > 0)
+      std::cout << fmt::format("ppo-train: this session's time: rollouts {:.0f}%, PPO updates {:.0f}%, evaluations, "
+                               "checkpoints and logs {:.0f}%\n",
+                               100 * rollout_total / session, 100 * learn_total / session,
+                               100 * (session - rollout_total - learn_total) / session);
     return 0;
   }
 };
