@@ -52,8 +52,12 @@ OffscreenRenderer::OffscreenRenderer(mjModel* model, int width, int height)
   mjr_makeContext(m_, &gl_->context, mjFONTSCALE_100);
   gl_->context_made = true;
   mjr_setBuffer(mjFB_OFFSCREEN, &gl_->context);
-  if (gl_->context.currentBuffer != mjFB_OFFSCREEN)
+  if (gl_->context.currentBuffer != mjFB_OFFSCREEN) {
+    mjr_freeContext(&gl_->context);  // the destructor does not run for a constructor that throws
+    mjv_freeScene(&gl_->scene);
+    OSMesaDestroyContext(gl_->ctx);
     throw std::runtime_error("offscreen rendering: MuJoCo's offscreen framebuffer is not available on this GL");
+  }
   rgb_.create(height, width, CV_8UC3);
   flipped_.create(height, width, CV_8UC3);
 }
