@@ -45,21 +45,26 @@ const std::vector<std::string>& locomotion_task_names() {
 
 std::string locomotion_task_name(LocomotionTask task) { return facts(task).name; }
 
-bool is_locomotion_task(const std::string& name) {
-  std::string k = lower_alnum(name);
-  if (k.size() > 2 && k.compare(k.size() - 2, 2, "v4") == 0) k.resize(k.size() - 2);
-  for (const auto& n : locomotion_task_names())
-    if (k == n) return true;
-  return false;
-}
-
-LocomotionTask parse_locomotion_task(const std::string& name) {
+namespace {
+// The index of a task name in locomotion_task_names(), case and punctuation aside and with an
+// optional "v4" (Gymnasium's "HalfCheetah-v4"); -1 for none.
+int task_index(const std::string& name) {
   std::string k = lower_alnum(name);
   if (k.size() > 2 && k.compare(k.size() - 2, 2, "v4") == 0) k.resize(k.size() - 2);
   const auto& names = locomotion_task_names();
   for (std::size_t i = 0; i < names.size(); ++i)
-    if (k == names[i]) return static_cast<LocomotionTask>(i);
-  throw std::invalid_argument("unknown locomotion task '" + name + "'; the tasks are hopper, walker2d, halfcheetah, ant");
+    if (k == names[i]) return static_cast<int>(i);
+  return -1;
+}
+}  // namespace
+
+bool is_locomotion_task(const std::string& name) { return task_index(name) >= 0; }
+
+LocomotionTask parse_locomotion_task(const std::string& name) {
+  const int i = task_index(name);
+  if (i < 0)
+    throw std::invalid_argument("unknown locomotion task '" + name + "'; the tasks are hopper, walker2d, halfcheetah, ant");
+  return static_cast<LocomotionTask>(i);
 }
 
 std::string locomotion_model_path(LocomotionTask task) { return model_dir() + "/" + facts(task).file; }
