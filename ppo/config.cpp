@@ -16,11 +16,12 @@
 namespace kerb::ppo {
 namespace {
 
-// The config holds a task's canonical name only, so run directories and study files name it one way.
-bool is_locomotion(const std::string& env) {
-  const auto& names = env::locomotion_task_names();
-  return std::find(names.begin(), names.end(), env) != names.end();
+bool listed(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
 }
+
+// The config holds a task's canonical name only, so run directories and study files name it one way.
+bool is_locomotion(const std::string& env) { return listed(env::locomotion_task_names(), env); }
 
 struct Binding {
   KeyInfo info;
@@ -223,8 +224,7 @@ void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string&
 std::vector<std::string> recipe_names() { return {"cleanrl", "dohare"}; }
 
 std::string recipe_path(const std::string& name) {
-  const auto names = recipe_names();
-  if (std::find(names.begin(), names.end(), name) == names.end())
+  if (!listed(recipe_names(), name))
     throw std::invalid_argument("unknown recipe '" + name + "'; the recipes are cleanrl, dohare");
   const char* dir = std::getenv("KERB_RECIPE_DIR");
   return std::string(dir && *dir ? dir : KERB_RECIPE_DIR) + "/" + name + ".yaml";
@@ -233,8 +233,7 @@ std::string recipe_path(const std::string& name) {
 std::string resolve_config_path(const std::string& arg) {
   std::error_code ec;
   if (std::filesystem::exists(arg, ec)) return arg;
-  const auto names = recipe_names();
-  if (std::find(names.begin(), names.end(), arg) != names.end()) return recipe_path(arg);
+  if (listed(recipe_names(), arg)) return recipe_path(arg);
   throw std::invalid_argument("cannot open config file '" + arg + "' (nor is it a recipe: cleanrl, dohare)");
 }
 

@@ -14,9 +14,6 @@
 
 namespace kerb::ppo {
 
-namespace {
-constexpr int kRobotVideoSize = 480;
-}
 
 double EvalResult::mean() const {
   double s = 0;
@@ -98,8 +95,9 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
     if (ep == 0 && !video.empty() && car)
       rec = std::make_unique<env::VideoRecorder>(video, env::kVideoW, env::kVideoH, 50.0 / cfg.frame_skip);
     if (ep == 0 && !video.empty() && robot) {
-      robot_camera = std::make_unique<env::OffscreenRenderer>(robot->task().mutable_model(), kRobotVideoSize, kRobotVideoSize);
-      rec = std::make_unique<env::VideoRecorder>(video, kRobotVideoSize, kRobotVideoSize, 1.0 / robot->task().dt());
+      robot_camera = std::make_unique<env::OffscreenRenderer>(robot->task().mutable_model(), env::kRobotVideoSize,
+                                                              env::kRobotVideoSize);
+      rec = std::make_unique<env::VideoRecorder>(video, env::kRobotVideoSize, env::kRobotVideoSize, 1.0 / robot->task().dt());
     }
     while (true) {
       if (norm) norm->normalize(reinterpret_cast<const float*>(obs.data()), reinterpret_cast<float*>(seen.data()));

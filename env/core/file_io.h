@@ -2,10 +2,14 @@
 // Whole-file writes that never leave a half-written file behind: write to PATH.tmp, flush, check,
 // rename over PATH. A full disk or a missing directory is a std::runtime_error naming the path.
 #include <string>
+#include <vector>
 
 namespace kerb::env {
 
 void write_file_atomic(const std::string& path, const std::string& content);
 std::string read_file(const std::string& path);
+
+// One line of a CSV file, split at commas, each cell stripped of spaces and a trailing \r.
+std::vector<std::string> split_csv_line(const std::string& line);
 
 }  // namespace kerb::env

@@ -119,11 +119,8 @@ IndexedFrame quantize_frame(const cv::Mat& rgb) {
   // Each distinct colour is mapped once; a gray only to a gray entry.
   std::unordered_map<std::uint32_t, std::uint8_t> map;
   map.reserve(hist.size() * 2);
-  for (const auto& [k, n] : hist) {
-    const std::uint8_t c[3] = {static_cast<std::uint8_t>(k >> 16), static_cast<std::uint8_t>(k >> 8), static_cast<std::uint8_t>(k)};
-    const bool gray = is_gray(c) && gray_end > 0;
-    map[k] = static_cast<std::uint8_t>(nearest(c, f.palette, 0, gray ? gray_end : f.palette.size()));
-  }
+  for (const auto& c : grays) map[key(c.c)] = static_cast<std::uint8_t>(nearest(c.c, f.palette, 0, gray_end));
+  for (const auto& c : others) map[key(c.c)] = static_cast<std::uint8_t>(nearest(c.c, f.palette, 0, f.palette.size()));
   f.index.resize(static_cast<std::size_t>(rgb.rows) * rgb.cols);
   for (int y = 0; y < rgb.rows; ++y) {
     const std::uint8_t* row = rgb.ptr<std::uint8_t>(y);

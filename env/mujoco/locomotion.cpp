@@ -14,15 +14,18 @@ struct TaskFacts {
   const char* name;
   const char* file;
   int frame_skip;
-  int position_skip;  // qpos entries left out of the observation: x (and y for Ant)
+  int position_skip;     // qpos entries left out of the observation: x (and y for Ant)
+  int actuators;
+  bool normal_velocity;  // reset velocity noise s * N(0, 1); else U(-s, s)
+  bool clip_velocity;    // velocities clipped to +-10 in the observation
 };
 
 const TaskFacts& facts(LocomotionTask t) {
   static const TaskFacts table[] = {
-      {"hopper", "hopper.xml", 4, 1},
-      {"walker2d", "walker2d.xml", 4, 1},
-      {"halfcheetah", "half_cheetah.xml", 5, 1},
-      {"ant", "ant.xml", 5, 2},
+      {"hopper", "hopper.xml", 4, 1, 3, false, true},
+      {"walker2d", "walker2d.xml", 4, 1, 6, false, true},
+      {"halfcheetah", "half_cheetah.xml", 5, 1, 6, true, false},
+      {"ant", "ant.xml", 5, 2, 8, true, false},
   };
   return table[static_cast<int>(t)];
 }
@@ -69,6 +72,8 @@ LocomotionTask parse_locomotion_task(const std::string& name) {
 
 std::string locomotion_model_path(LocomotionTask task) { return model_dir() + "/" + facts(task).file; }
 
+std::string LocomotionConfig::model_file() const { return model_path.empty() ? locomotion_model_path(task) : model_path; }
+
 LocomotionConfig LocomotionConfig::defaults(LocomotionTask task) {
   LocomotionConfig c;
   c.task = task;
@@ -114,22 +119,20 @@ void LocomotionConfig::validate() const {
 }
 
 Locomotion::Locomotion(const LocomotionConfig& cfg)
-    : cfg_(cfg), model_(cfg.model_path.empty() ? locomotion_model_path(cfg.task) : cfg.model_path) {
+    : cfg_(cfg), model_(cfg.model_file()) {
   cfg_.validate();
   const mjModel* m = model_.model();
   frame_skip_ = facts(cfg_.task).frame_skip;
   dt_ = m->opt.timestep * frame_skip_;
   if (cfg_.task == LocomotionTask::kAnt) torso_ = model_.body("torso");
-  const int want_nu[] = {3, 6, 6, 8};
-  if (m->nu != want_nu[static_cast<int>(cfg_.task)])
+  if (m->nu != facts(cfg_.task).actuators)
     throw std::runtime_error("MuJoCo model " + model_.path() + " has " + std::to_string(m->nu) + " actuators; " +
-                             locomotion_task_name(cfg_.task) + " needs " +
-                             std::to_string(want_nu[static_cast<int>(cfg_.task)]));
+                             locomotion_task_name(cfg_.task) + " needs " + std::to_string(facts(cfg_.task).actuators));
   init_qpos_.assign(m->qpos0, m->qpos0 + m->nq);
   base_friction_.resize(m->ngeom);
   for (int g = 0; g < m->ngeom; ++g) base_friction_[g] = m->geom_friction[3 * g];
   friction_pending_ = cfg_.floor_friction_scale;
-  squares_.resize(std::max(m->nu, 6 * m->nbody));
+  squares_.resize(std::max(m->nu, 6 * m->nbody));  // the squared action, or the contact forces
   int n = m->nq - (cfg_.exclude_current_positions_from_observation ? facts(cfg_.task).position_skip : 0) + m->nv;
   if (cfg_.use_contact_forces) n += 6 * m->nbody;
   obs_.assign(n, 0.0);
@@ -156,14 +159,13 @@ const std::vector<double>& Locomotion::reset(std::optional<std::uint64_t> seed) 
   mjModel* m = model_.model();
   mjData* d = model_.data();
   if (friction_pending_ != friction_applied_) {
-    for (int g = 0; g < m->ngeom; ++g)
-      m->geom_friction[3 * g] = friction_pending_ == 1.0 ? base_friction_[g] : base_friction_[g] * friction_pending_;
+    for (int g = 0; g < m->ngeom; ++g) m->geom_friction[3 * g] = base_friction_[g] * friction_pending_;  // x 1.0 is exact
     friction_applied_ = friction_pending_;
   }
   mj_resetData(m, d);
   const double s = cfg_.reset_noise_scale;
   for (int i = 0; i < m->nq; ++i) d->qpos[i] = init_qpos_[i] + rng_.uniform(-s, s);
-  const bool normal_velocity = cfg_.task == LocomotionTask::kHalfCheetah || cfg_.task == LocomotionTask::kAnt;
+  const bool normal_velocity = facts(cfg_.task).normal_velocity;
   for (int i = 0; i < m->nv; ++i) d->qvel[i] = 0.0 + (normal_velocity ? s * rng_.standard_normal() : rng_.uniform(-s, s));
   mj_forward(m, d);
   steps_ = 0;
@@ -201,7 +203,7 @@ void Locomotion::write_obs() {
   const mjModel* m = model_.model();
   const mjData* d = model_.data();
   const int skip = cfg_.exclude_current_positions_from_observation ? facts(cfg_.task).position_skip : 0;
-  const bool clip_velocity = cfg_.task == LocomotionTask::kHopper || cfg_.task == LocomotionTask::kWalker2d;
+  const bool clip_velocity = facts(cfg_.task).clip_velocity;
   double* o = obs_.data();
   for (int i = skip; i < m->nq; ++i) *o++ = d->qpos[i];
   for (int i = 0; i < m->nv; ++i) *o++ = clip_velocity ? std::clamp(d->qvel[i], -10.0, 10.0) : d->qvel[i];
@@ -242,12 +244,10 @@ LocomotionStep Locomotion::step(const double* action) {
     const double survive = (info.healthy || cfg_.terminate_when_unhealthy) ? cfg_.healthy_reward : 0.0;
     info.reward_survive = survive;
     double costs = ctrl_cost;
-    if (cfg_.use_contact_forces) {
+    if (cfg_.use_contact_forces) {  // the clipped forces are the observation's tail
       const int n = 6 * m->nbody;
-      for (int i = 0; i < n; ++i) {
-        const double f = std::clamp(d->cfrc_ext[i], cfg_.contact_force.low, cfg_.contact_force.high);
-        squares_[i] = f * f;
-      }
+      const double* f = obs_.data() + obs_.size() - n;
+      for (int i = 0; i < n; ++i) squares_[i] = f[i] * f[i];
       const double contact_cost = cfg_.contact_cost_weight * numpy_sum(squares_.data(), n);
       info.contact_cost = contact_cost;
       costs = costs + contact_cost;

@@ -62,6 +62,8 @@ struct LocomotionConfig {
 
   // Gymnasium v4's defaults for the task.
   static LocomotionConfig defaults(LocomotionTask task);
+  // model_path, or Kerb's model file for the task.
+  std::string model_file() const;
   // Throws std::invalid_argument naming the field and its allowed range.
   void validate() const;
 };

@@ -58,10 +58,4 @@ int MujocoModel::body(const char* name) const {
   return id;
 }
 
-int MujocoModel::geom(const char* name) const {
-  const int id = mj_name2id(m_, mjOBJ_GEOM, name);
-  if (id < 0) throw std::runtime_error("MuJoCo model " + path_ + " has no geom named '" + name + "'");
-  return id;
-}
-
 }  // namespace kerb::env

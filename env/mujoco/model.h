@@ -24,7 +24,6 @@ class MujocoModel {
   mjData* data() const { return d_; }
   const std::string& path() const { return path_; }
   int body(const char* name) const;  // throws if the model has no such body
-  int geom(const char* name) const;
 
  private:
   std::string path_;

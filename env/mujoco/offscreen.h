@@ -19,6 +19,9 @@ struct ChaseCamera {
   int body = 1;              // the camera follows this body (1: the torso)
 };
 
+// The side of the square videos of the robots (locomotion record, ppo-eval --video).
+inline constexpr int kRobotVideoSize = 480;
+
 // A view that frames the task's robot whole: the planar robots from the side, Ant from above and behind.
 ChaseCamera chase_camera(LocomotionTask task);
 

@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iostream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <random>
 #include <vector>
@@ -38,18 +37,6 @@ struct Script {
   std::size_t size() const { return continuous.empty() ? discrete.size() : continuous.size(); }
 };
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, sep)) {
-    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
-    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
-    out.push_back(cell);
-  }
-  return out;
-}
-
 // Actions are parsed as float32, then widened: Gymnasium's action space is float32 and its step()
 // casts to float64, so 0.3 arrives as 0.30000001192092896.
 Script read_script(const std::string& path, bool discrete) {
@@ -57,7 +44,7 @@ Script read_script(const std::string& path, bool discrete) {
   if (!f) throw std::runtime_error("cannot open actions file '" + path + "'");
   std::string line;
   if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file; expected a header line");
-  const auto header = split(line, ',');
+  const auto header = ke::split_csv_line(line);
   const std::vector<std::string> want = discrete ? std::vector<std::string>{"action"}
                                                  : std::vector<std::string>{"steer", "gas", "brake"};
   if (header != want)
@@ -68,7 +55,7 @@ Script read_script(const std::string& path, bool discrete) {
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const auto cells = split(line, ',');
+    const auto cells = ke::split_csv_line(line);
     if (cells.size() != want.size())
       throw std::runtime_error(fmt::format("{}:{}: expected {} values, got {}", path, lineno, want.size(), cells.size()));
     try {
@@ -103,7 +90,7 @@ void write_png_rgb(const std::string& path, const cv::Mat& rgb) {
 std::set<int> parse_steps(const std::string& list) {
   std::set<int> out;
   if (list.empty()) return out;
-  for (const auto& cell : split(list, ',')) {
+  for (const auto& cell : ke::split_csv_line(list)) {
     try {
       out.insert(std::stoi(cell));
     } catch (const std::exception&) {

@@ -12,7 +12,6 @@
 #include <fstream>
 #include <iostream>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,18 +31,6 @@ namespace ke = kerb::env;
 
 namespace {
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
-    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
-    out.push_back(cell);
-  }
-  return out;
-}
-
 // A header a0,a1,...,a{width-1} and one row of doubles per step. Values are taken as written, in
 // double: Gymnasium's MuJoCo envs do not cast actions to float32.
 std::vector<std::vector<double>> read_actions(const std::string& path, int width) {
@@ -53,7 +40,7 @@ std::vector<std::vector<double>> read_actions(const std::string& path, int width
   if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file; expected a header line a0,a1,...");
   std::string want;
   for (int i = 0; i < width; ++i) want += (i ? ",a" : "a") + std::to_string(i);
-  const auto header = split_csv(line);
+  const auto header = ke::split_csv_line(line);
   std::string got;
   for (std::size_t i = 0; i < header.size(); ++i) got += (i ? "," : "") + header[i];
   if (got != want)
@@ -63,7 +50,7 @@ std::vector<std::vector<double>> read_actions(const std::string& path, int width
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const auto cells = split_csv(line);
+    const auto cells = ke::split_csv_line(line);
     if (static_cast<int>(cells.size()) != width)
       throw std::runtime_error(fmt::format("{}:{}: expected {} values, got {}", path, lineno, width, cells.size()));
     std::vector<double> row(width);
@@ -133,7 +120,7 @@ std::vector<double> random_actions(int steps, int nu) {
 
 int cmd_bench(const ke::LocomotionConfig& cfg, int steps, int repeat, int envs, int threads) {
   ke::Locomotion env(cfg);
-  ke::MujocoModel bare(cfg.model_path.empty() ? ke::locomotion_model_path(cfg.task) : cfg.model_path);
+  ke::MujocoModel bare(cfg.model_file());
   const int nu = env.action_size(), fs = env.frame_skip();
   const auto actions = random_actions(steps, nu);
   std::vector<char> reset_after(steps, 0);
@@ -208,9 +195,8 @@ int cmd_record(const ke::LocomotionConfig& cfg, std::uint64_t seed, const std::s
   }
   ke::Locomotion env(cfg);
   const auto actions = actions_path.empty() ? std::vector<std::vector<double>>{} : read_actions(actions_path, env.action_size());
-  constexpr int kSize = 480;
-  ke::OffscreenRenderer camera(env.mutable_model(), kSize, kSize);
-  ke::VideoRecorder rec(out, kSize, kSize, 1.0 / env.dt());
+  ke::OffscreenRenderer camera(env.mutable_model(), ke::kRobotVideoSize, ke::kRobotVideoSize);
+  ke::VideoRecorder rec(out, ke::kRobotVideoSize, ke::kRobotVideoSize, 1.0 / env.dt());
   env.reset(seed);
   const std::vector<double> zero(env.action_size(), 0.0);
   double ret = 0;
