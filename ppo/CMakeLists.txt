@@ -8,7 +8,7 @@ target_link_libraries(nn-bench PRIVATE kerb_nn kerb_optim kerb_flags CLI11::CLI1
 
 # kerb_ppo: the actor-critic, PPO's loss and GAE, the trainer and evaluation.
 add_library(kerb_ppo config.cpp provenance.cpp csv_table.cpp actor_critic.cpp obs_normalizer.cpp gae.cpp loss.cpp evaluate.cpp
-  trainer.cpp plot.cpp)
+  trainer.cpp plot.cpp plasticity.cpp)
 target_include_directories(kerb_ppo PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(kerb_ppo PRIVATE KERB_RECIPE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/recipes")
 target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env PRIVATE kerb_flags yaml-cpp fmt::fmt

@@ -36,6 +36,12 @@ class ActorCritic {
   std::span<float> grads() { return grads_; }
   std::span<float> log_std() { return {params_.data() + log_std_off_, static_cast<std::size_t>(act_dim_)}; }
   std::span<float> log_std_grad() { return {grads_.data() + log_std_off_, static_cast<std::size_t>(act_dim_)}; }
+  // The networks, for diagnostics; the value trunk is null when the trunk is shared.
+  nn::Sequential<float>& policy_trunk() { return *trunk_pi_; }
+  const nn::Sequential<float>& policy_head() const { return *head_pi_; }
+  const nn::Sequential<float>* value_trunk() const { return trunk_v_.get(); }
+  const nn::Sequential<float>& value_head() const { return *head_v_; }
+  const Matf& inputs() const { return x_; }  // the batch load_obs() made
   int action_dim() const { return act_dim_; }  // continuous dims, or the number of discrete actions
   bool discrete() const { return discrete_; }
   std::string describe() const;

@@ -91,6 +91,10 @@ const std::vector<Binding>& bindings() {
       KERB_I(frame_skip, "carracing: frames per agent step"),
       KERB_I(frame_stack, "carracing: stacked 84x84 frames"),
       KERB_I(zoom_frames, "carracing: no-op frames skipped at reset"),
+      KERB_D(floor_friction, "MuJoCo tasks: the floor's friction (scales every geom's sliding friction; 1 = the model's)"),
+      KERB_I(friction_change_every, "MuJoCo tasks: draw a new floor friction every N steps of each env, at its next reset (0 off; Dohare's SlipperyAnt: 2000000)"),
+      KERB_D(friction_low, "MuJoCo tasks: lower end of the log-uniform friction draw"),
+      KERB_D(friction_high, "MuJoCo tasks: upper end of the log-uniform friction draw"),
       KERB_I(no_progress_steps, "training aid: end an episode after N agent steps without a new tile (0 off)"),
       KERB_D(grass_penalty, "training aid: reward penalty per agent step on grass (0 off)"),
       KERB_I(rollout_steps, "steps per env per update"),
@@ -104,7 +108,8 @@ const std::vector<Binding>& bindings() {
       KERB_D(entropy_coef, "entropy bonus weight"),
       KERB_D(max_grad_norm, "global gradient-norm clip (0 off)"),
       KERB_D(target_kl, "stop the update's epochs when approx KL exceeds this (0 off)"),
-      KERB_B(norm_adv, "normalise advantages per minibatch"),
+      KERB_B(norm_adv, "normalise advantages (to mean 0, std 1)"),
+      KERB_S(norm_adv_over, "what advantages are normalised over: minibatch (CleanRL) | batch (the rollout, Dohare's)"),
       KERB_B(scale_rewards, "divide rewards by the running std of discounted returns"),
       KERB_D(reward_clip, "clip the (scaled) learner's reward to [-c, c] (0 off)"),
       KERB_B(norm_obs, "normalise float observations by a running mean and variance (saved with the model)"),
@@ -258,6 +263,12 @@ void validate(const PpoConfig& c) {
   need(c.frame_stack >= 1 && c.frame_stack <= 16, "frame_stack", "must be in [1, 16]");
   need(c.zoom_frames >= 0, "zoom_frames", "must be >= 0");
   need(c.no_progress_steps >= 0, "no_progress_steps", "must be >= 0 (0 off)");
+  need(c.floor_friction > 0 && c.floor_friction <= 100, "floor_friction", "must be in (0, 100]");
+  need(c.friction_change_every >= 0, "friction_change_every", "must be >= 0 (0 off)");
+  need(c.friction_low > 0 && c.friction_high >= c.friction_low && c.friction_high <= 100, "friction_low",
+       "and friction_high must satisfy 0 < friction_low <= friction_high <= 100");
+  need((c.floor_friction == 1.0 && c.friction_change_every == 0) || is_locomotion(c.env), "floor_friction",
+       "and friction_change_every are for the MuJoCo tasks, not " + c.env);
   need(c.rollout_steps >= 1, "rollout_steps", "must be >= 1");
   need(c.epochs >= 1, "epochs", "must be >= 1");
   need(c.minibatches >= 1 && c.minibatches <= c.num_envs * c.rollout_steps, "minibatches",
@@ -269,6 +280,7 @@ void validate(const PpoConfig& c) {
   need(c.entropy_coef >= 0, "entropy_coef", "must be >= 0");
   need(c.max_grad_norm >= 0, "max_grad_norm", "must be >= 0 (0 off)");
   need(c.target_kl >= 0, "target_kl", "must be >= 0 (0 off)");
+  need(c.norm_adv_over == "minibatch" || c.norm_adv_over == "batch", "norm_adv_over", "must be minibatch or batch");
   need(c.distribution == "gaussian" || c.distribution == "tanh_gaussian", "distribution",
        "must be gaussian or tanh_gaussian");
   need(c.log_std_init > -10 && c.log_std_init < 3, "log_std_init", "must be in (-10, 3)");

@@ -22,6 +22,12 @@ struct PpoConfig {
   int frame_skip = 4;
   int frame_stack = 4;
   int zoom_frames = 50;
+  // MuJoCo floor: its friction, or a new one drawn every friction_change_every steps of each env
+  // (applied at its next reset): exp(uniform(ln low, ln high)), the k-th regime's value being the
+  // k-th draw of numpy's default_rng(seed).uniform(ln low, ln high); regime 0 draws too.
+  double floor_friction = 1.0;
+  long friction_change_every = 0;  // 0 = a constant floor_friction
+  double friction_low = 0.02, friction_high = 2.0;
   // training aids (off by default; never in evaluation scores)
   int no_progress_steps = 0;
   double grass_penalty = 0;
@@ -38,6 +44,7 @@ struct PpoConfig {
   double max_grad_norm = 0.5;
   double target_kl = 0;     // 0 = no early stop
   bool norm_adv = true;
+  std::string norm_adv_over = "minibatch";  // minibatch (CleanRL) | batch (the whole rollout, Dohare's)
   bool scale_rewards = true;  // divide rewards by the running std of discounted returns
   double reward_clip = 0;     // then clip them to [-c, c] (0 off)
   bool norm_obs = false;      // running mean/variance normalisation of float observations

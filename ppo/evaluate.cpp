@@ -34,8 +34,17 @@ double EvalResult::lap_rate() const {
 
 std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
   if (cfg.env == "pendulum") return std::make_unique<env::Pendulum>(200);
-  if (env::is_locomotion_task(cfg.env))
-    return std::make_unique<env::LocomotionEnv>(env::LocomotionConfig::defaults(env::parse_locomotion_task(cfg.env)));
+  if (env::is_locomotion_task(cfg.env)) {
+    env::LocomotionConfig lc = env::LocomotionConfig::defaults(env::parse_locomotion_task(cfg.env));
+    lc.floor_friction_scale = cfg.floor_friction;
+    env::FrictionSchedule schedule;
+    if (cfg.friction_change_every > 0 && !for_evaluation) {  // evaluation holds one friction
+      schedule.every = cfg.friction_change_every;
+      schedule.values = env::log_uniform_frictions(cfg.seed, static_cast<int>(cfg.total_steps / schedule.every + 2),
+                                                   cfg.friction_low, cfg.friction_high);
+    }
+    return std::make_unique<env::LocomotionEnv>(lc, std::move(schedule));
+  }
   env::PipelineConfig p;
   p.car.continuous = cfg.continuous;
   p.frame_skip = cfg.frame_skip;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 
 #include "env/core/file_io.h"
 #include "env/core/vector_env.h"
+#include "env/mujoco/locomotion_env.h"
 #include "optim/adam.h"
 #include "optim/clip.h"
 #include "optim/schedule.h"
@@ -33,6 +35,7 @@
 #include "ppo/loss.h"
 #include "ppo/obs_normalizer.h"
 #include "ppo/csv_table.h"
+#include "ppo/plasticity.h"
 #include "ppo/plot.h"
 #include "ppo/provenance.h"
 
@@ -54,15 +57,16 @@ optim::AdamConfig adam_config(const PpoConfig& c) {
   return a;
 }
 
-// A run begun by an older Kerb has an updates.csv without the timing columns added since; its
-// header and rows gain them (empty in the old rows), so resumed rows line up with the header.
-void add_timing_columns(const std::string& path) {
+// A run begun by an older Kerb has an updates.csv with fewer columns than this one writes; its
+// header gains the missing ones and its rows empty cells, so resumed rows line up with the header.
+void add_missing_columns(const std::string& path, const std::string& header) {
   if (!fs::exists(path)) return;
   std::ifstream f(path);
   std::string line, out;
-  if (!std::getline(f, line) || line.find(",rollout_s,learn_s") != std::string::npos) return;
-  out = line + ",rollout_s,learn_s\n";
-  while (std::getline(f, line)) out += line + ",,\n";
+  if (!std::getline(f, line) || line == header || header.rfind(line + ",", 0) != 0) return;
+  const auto missing = std::count(header.begin() + static_cast<std::ptrdiff_t>(line.size()), header.end(), ',');
+  out = header + "\n";
+  while (std::getline(f, line)) out += line + std::string(static_cast<std::size_t>(missing), ',') + "\n";
   env::write_file_atomic(path, out);
 }
 
@@ -86,6 +90,18 @@ void truncate_rows(const std::string& path, long last_update, bool jsonl) {
     if (!num.empty() && std::stol(num) <= last_update) out += line + "\n";
   }
   env::write_file_atomic(path, out);
+}
+
+// To mean 0 and (sample) std 1, as torch's (x - x.mean()) / (x.std() + 1e-8).
+void standardize(std::vector<float>& x) {
+  const std::size_t n = x.size();
+  if (n < 2) return;
+  double mean = 0, var = 0;
+  for (float a : x) mean += a;
+  mean /= static_cast<double>(n);
+  for (float a : x) var += (a - mean) * (a - mean);
+  const double sd = std::sqrt(var / static_cast<double>(n - 1));
+  for (float& a : x) a = static_cast<float>((a - mean) / (sd + 1e-8));
 }
 
 struct RunningStd {  // running variance of the discounted return (Gymnasium's NormalizeReward)
@@ -133,6 +149,7 @@ struct Trainer::Impl {
   double elapsed_before = 0;
   double rollout_total = 0, learn_total = 0;  // seconds in collect() and learn() this session
   std::deque<double> recent;
+  std::vector<float> policy_before;
   double last_eval = NAN;
   long last_eval_step = -1;
   clock_type::time_point start, last_print;
@@ -194,12 +211,52 @@ struct Trainer::Impl {
     env::write_file_atomic(dir + "/run.json", json);
   }
 
+  // updates.csv's columns; the plasticity ones follow the network (one abs_w column per layer).
+  std::string updates_header() const {
+    std::string h =
+        "update,step,time_s,steps_per_s,lr,policy_loss,value_loss,entropy,approx_kl,clip_frac,"
+        "explained_variance,grad_norm,update_norm,max_step_over_lr,frac_step_exceeds_lr,"
+        "epochs_done,recent_return,episodes,rollout_s,learn_s,dead_frac,approx_rank,effective_rank,weight_change";
+    const std::size_t npi = mean_abs_weights(model->policy_trunk()).size() + mean_abs_weights(model->policy_head()).size();
+    for (std::size_t k = 1; k <= npi; ++k) h += ",abs_w_pi" + std::to_string(k);
+    for (std::size_t k = 1; k <= value_weights().size(); ++k) h += ",abs_w_v" + std::to_string(k);
+    return h;
+  }
+
+  std::vector<double> value_weights() const {
+    std::vector<double> w = model->value_trunk() ? mean_abs_weights(*model->value_trunk()) : std::vector<double>{};
+    for (double x : mean_abs_weights(model->value_head())) w.push_back(x);
+    return w;
+  }
+
+  // The policy's hidden units on the last (up to) 1000 observations of the rollout just collected,
+  // which the unchanged policy acted on: Dohare's window of recent inputs.
+  PlasticityStats measure_policy() {
+    const int rows = std::min(N * T, 1000);
+    model->load_obs(obs.data() + static_cast<std::size_t>(N * T - rows) * ob, rows);
+    return measure_plasticity(model->policy_trunk(), model->policy_head(), model->inputs());
+  }
+
+  std::array<std::span<const float>, 2> policy_params() {
+    return {std::span<const float>(model->policy_trunk().params()), model->policy_head().params()};
+  }
+
+  // Sum of |change| over the policy's parameters (trunk and head, log std excluded) since `before`.
+  double policy_change(const std::vector<float>& before) {
+    double s = 0;
+    std::size_t k = 0;
+    for (const std::span<const float> p : policy_params())
+      for (float x : p) s += std::abs(x - before[k++]);
+    return s;
+  }
+  void snapshot_policy(std::vector<float>& out) {
+    out.clear();
+    for (const std::span<const float> p : policy_params()) out.insert(out.end(), p.begin(), p.end());
+  }
+
   void open_logs(bool fresh) {
     if (!fresh) return;
-    env::write_file_atomic(dir + "/updates.csv",
-                           "update,step,time_s,steps_per_s,lr,policy_loss,value_loss,entropy,approx_kl,clip_frac,"
-                           "explained_variance,grad_norm,update_norm,max_step_over_lr,frac_step_exceeds_lr,"
-                           "epochs_done,recent_return,episodes,rollout_s,learn_s\n");
+    env::write_file_atomic(dir + "/updates.csv", updates_header() + "\n");
     env::write_file_atomic(dir + "/updates.jsonl", "");
     env::write_file_atomic(dir + "/episodes.csv", "update,step,env,return,length,lap_finished\n");
     env::write_file_atomic(dir + "/eval.csv", "update,step,mean,std,min,max,lap_rate,episodes\n");
@@ -323,6 +380,8 @@ struct Trainer::Impl {
     int epochs_done = 0, minibatches = 0;
     bool nonfinite = false;
     std::string nonfinite_what;
+    PlasticityStats plasticity;  // before the update
+    double weight_change = 0;    // by the update
   };
 
   // The loss and gradient of one minibatch. With two or more threads the minibatch is split in two
@@ -369,6 +428,8 @@ struct Trainer::Impl {
     compute_gae(g, adv.data(), ret.data());
     if (cfg.fault == "flip_advantage")  // breakage: the policy climbs away from good actions
       for (auto& a : adv) a = -a;
+    std::vector<float> adv_used = adv;  // the rollout's advantages as the loss sees them
+    if (cfg.norm_adv && cfg.norm_adv_over == "batch") standardize(adv_used);
 
     UpdateStats st;
     const int B = N * T, mb = B / cfg.minibatches;
@@ -386,16 +447,9 @@ struct Trainer::Impl {
           std::memcpy(mobs.data() + j * ob, obs.data() + static_cast<std::size_t>(k) * ob, ob);
           std::memcpy(mact.data() + static_cast<std::size_t>(j) * aw, actions.data() + static_cast<std::size_t>(k) * aw,
                       sizeof(float) * aw);
-          mlogp[j] = logp[k], madv[j] = adv[k], mret[j] = ret[k], mval[j] = values[k];
+          mlogp[j] = logp[k], madv[j] = adv_used[k], mret[j] = ret[k], mval[j] = values[k];
         }
-        if (cfg.norm_adv && mb > 1) {
-          double mean = 0, var = 0;
-          for (float a : madv) mean += a;
-          mean /= mb;
-          for (float a : madv) var += (a - mean) * (a - mean);
-          const double sd = std::sqrt(var / (mb - 1));
-          for (float& a : madv) a = static_cast<float>((a - mean) / (sd + 1e-8));
-        }
+        if (cfg.norm_adv && cfg.norm_adv_over == "minibatch") standardize(madv);
         const Minibatch batch{mb, mobs.data(), mact.data(), mlogp.data(), madv.data(), mret.data(), mval.data()};
         const LossStats ls = minibatch_loss(batch, lc);
         const double gn = cfg.max_grad_norm > 0 ? optim::clip_grad_norm(model->grads(), cfg.max_grad_norm)
@@ -441,26 +495,41 @@ struct Trainer::Impl {
   void log_update(const UpdateStats& s, double sps, double rollout_s, double learn_s) {
     const double time = elapsed();
     const auto& l = s.loss;
+    const PlasticityStats& p = s.plasticity;
+    std::string weights;
+    for (double w : p.mean_abs_w) weights += fmt::format(",{:.6g}", w);
+    for (double w : value_weights()) weights += fmt::format(",{:.6g}", w);
     append(dir + "/updates.csv",
            fmt::format("{},{},{:.2f},{:.1f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},"
-                       "{:.4f},{},{:.4f},{:.4f}\n",
+                       "{:.4f},{},{:.4f},{:.4f},{:.6g},{},{:.6g},{:.6g}{}\n",
                        update, global_step, time, sps, opt->lr(), l.policy_loss, l.value_loss, l.entropy, l.approx_kl,
                        l.clip_frac, s.explained_var, s.grad_norm, s.diag.update_norm, s.diag.max_step_over_lr,
-                       s.diag.frac_step_exceeds_lr, s.epochs_done, recent_return(), episodes, rollout_s, learn_s));
+                       s.diag.frac_step_exceeds_lr, s.epochs_done, recent_return(), episodes, rollout_s, learn_s,
+                       p.dead_frac, p.approx_rank, p.effective_rank, s.weight_change, weights));
     auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); };
     append(dir + "/updates.jsonl",
            fmt::format("{{\"update\":{},\"step\":{},\"time_s\":{:.2f},\"steps_per_s\":{:.1f},\"lr\":{},\"policy_loss\":{},"
                        "\"value_loss\":{},\"entropy\":{},\"approx_kl\":{},\"clip_frac\":{},\"explained_variance\":{},"
                        "\"grad_norm\":{},\"update_norm\":{},\"max_step_over_lr\":{},\"frac_step_exceeds_lr\":{},"
-                       "\"recent_return\":{},\"episodes\":{}}}\n",
+                       "\"recent_return\":{},\"episodes\":{},\"dead_frac\":{},\"approx_rank\":{},\"effective_rank\":{},"
+                       "\"weight_change\":{}}}\n",
                        update, global_step, time, sps, num(opt->lr()), num(l.policy_loss), num(l.value_loss),
                        num(l.entropy), num(l.approx_kl), num(l.clip_frac), num(s.explained_var), num(s.grad_norm),
                        num(s.diag.update_norm), num(s.diag.max_step_over_lr), num(s.diag.frac_step_exceeds_lr),
-                       num(recent_return()), episodes));
+                       num(recent_return()), episodes, num(p.dead_frac), num(p.approx_rank), num(p.effective_rank),
+                       num(s.weight_change)));
+  }
+
+  // The config evaluations use: under a friction schedule, the friction the training env is on now.
+  PpoConfig eval_config() {
+    PpoConfig c = cfg;
+    if (cfg.friction_change_every > 0)
+      if (const auto* e = dynamic_cast<const env::LocomotionEnv*>(&envs->env(0))) c.floor_friction = e->floor_friction();
+    return c;
   }
 
   void run_eval() {
-    const EvalResult e = evaluate(*model, cfg, cfg.eval_episodes, cfg.eval_seed, "", false, 0, obs_norm.get());
+    const EvalResult e = evaluate(*model, eval_config(), cfg.eval_episodes, cfg.eval_seed, "", false, 0, obs_norm.get());
     last_eval = e.mean();
     last_eval_step = global_step;
     double mn = 1e300, mx = -1e300;
@@ -580,7 +649,7 @@ struct Trainer::Impl {
       fail(e.what());
     }
     for (const char* f : {"/updates.csv", "/episodes.csv", "/eval.csv"}) truncate_rows(dir + f, update, false);
-    add_timing_columns(dir + "/updates.csv");
+    add_missing_columns(dir + "/updates.csv", updates_header());
     truncate_rows(dir + "/updates.jsonl", update, true);
   }
 
@@ -623,7 +692,11 @@ struct Trainer::Impl {
       opt->set_lr(std::max(sched.at(update), 1e-12));
       collect();
       const auto t1 = clock_type::now();
-      const UpdateStats st = learn();
+      const PlasticityStats plasticity = measure_policy();
+      snapshot_policy(policy_before);
+      UpdateStats st = learn();
+      st.plasticity = plasticity;
+      st.weight_change = policy_change(policy_before);
       const auto t2 = clock_type::now();
       if (st.nonfinite) {
         std::cerr << "\nppo-train: stopped: non-finite " << st.nonfinite_what

@@ -5,6 +5,7 @@
 // CarRacing (through the pixel pipeline) and Pendulum both implement it, so PPO and the vector env
 // know nothing about either.
 #include <cstdint>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,10 @@ class Env {
   virtual void reset(std::optional<std::uint64_t> seed, void* obs) = 0;
   // action: action_dim floats, or one float holding the discrete index. Throws on NaN/Inf.
   virtual EnvStep step(const float* action, void* obs) = 0;
+  // State that replaying the current episode from its reset seed does not rebuild (VectorEnv's
+  // resume saves it before the replay and restores it before the reset); most envs have none.
+  virtual void save_state(std::ostream& out) const { (void)out; }
+  virtual void load_state(std::istream& in) { (void)in; }
 };
 
 }  // namespace kerb::env

@@ -81,6 +81,7 @@ void VectorEnv::save_state(std::ostream& out) const {
     put(since_reset_[i].size());
     out.write(reinterpret_cast<const char*>(since_reset_[i].data()),
               static_cast<std::streamsize>(since_reset_[i].size() * sizeof(float)));
+    envs_[i]->save_state(out);
   }
 }
 
@@ -100,6 +101,7 @@ void VectorEnv::load_state(std::istream& in) {
     since_reset_[i].resize(len);
     if (!in.read(reinterpret_cast<char*>(since_reset_[i].data()), static_cast<std::streamsize>(len * sizeof(float))))
       throw std::runtime_error("vector env state is truncated");
+    envs_[i]->load_state(in);
   }
   const std::size_t ob = spec().obs_bytes();
   const std::function<void(int)> job = [&](int i) {

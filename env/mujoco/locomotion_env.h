@@ -5,6 +5,7 @@
 // bounds while the motors saturate), and RecordEpisodeStatistics over the env's reward.
 // Gymnasium sums the ctrl cost of a float32 action in float32; here the float action is widened to
 // double first, which moves a reward by at most ~1e-7.
+#include <cstdint>
 #include <vector>
 
 #include "env/core/env.h"
@@ -12,14 +13,28 @@
 
 namespace kerb::env {
 
+// A floor whose friction changes over the env's life (Dohare et al.'s SlipperyAnt): regime k covers
+// this env's steps [k * every, (k + 1) * every) and begins at the first reset inside it, with
+// friction values[k] (the last value repeats). every = 0: no schedule.
+struct FrictionSchedule {
+  long every = 0;
+  std::vector<double> values;
+};
+// count frictions drawn log-uniformly from [low, high]: exp(u_k) with u_k the k-th draw of numpy's
+// default_rng(seed).uniform(ln low, ln high).
+std::vector<double> log_uniform_frictions(std::uint64_t seed, int count, double low, double high);
+
 class LocomotionEnv final : public Env {
  public:
-  explicit LocomotionEnv(const LocomotionConfig& cfg);
+  explicit LocomotionEnv(const LocomotionConfig& cfg, FrictionSchedule schedule = {});
   const EnvSpec& spec() const override { return spec_; }
   void reset(std::optional<std::uint64_t> seed, void* obs) override;
   EnvStep step(const float* action, void* obs) override;
   Locomotion& task() { return task_; }
   const LocomotionStep& last_step() const { return last_; }
+  double floor_friction() const { return task_.floor_friction_scale(); }  // the current episode's
+  void save_state(std::ostream& out) const override;  // the schedule's step count
+  void load_state(std::istream& in) override;
 
  private:
   void write_obs(void* obs) const;
@@ -29,6 +44,8 @@ class LocomotionEnv final : public Env {
   LocomotionStep last_;
   double episode_return_ = 0;
   int episode_length_ = 0;
+  FrictionSchedule schedule_;
+  long steps_ = 0, steps_at_reset_ = 0;  // this env's steps in all
 };
 
 }  // namespace kerb::env

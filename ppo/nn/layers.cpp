@@ -59,6 +59,7 @@ class Linear final : public Layer<T> {
   std::string name() const override { return "linear(" + std::to_string(in_) + "->" + std::to_string(out_) + ")"; }
   Shape output_shape() const override { return {out_, 1, 1}; }
   std::size_t num_params() const override { return static_cast<std::size_t>(out_) * in_ + out_; }
+  std::size_t num_weights() const override { return static_cast<std::size_t>(out_) * in_; }
   void bind(T* p, T* g) override { p_ = p, g_ = g; }
   void init(InitKind kind, double gain, std::mt19937_64& rng) override {
     if (kind == InitKind::kOrthogonal) {
@@ -150,6 +151,7 @@ class Conv2d final : public Layer<T> {
   }
   Shape output_shape() const override { return {o_, ho_, wo_}; }
   std::size_t num_params() const override { return wsize() + o_; }
+  std::size_t num_weights() const override { return wsize(); }
   void bind(T* p, T* g) override { p_ = p, g_ = g; }
   void init(InitKind kind, double gain, std::mt19937_64& rng) override {
     const int fan_in = in_.c * k_ * k_;

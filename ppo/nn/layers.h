@@ -39,6 +39,8 @@ class Layer {
   virtual std::string name() const = 0;
   virtual Shape output_shape() const = 0;
   virtual std::size_t num_params() const { return 0; }
+  // The first num_weights() of the parameters are weights, the rest biases.
+  virtual std::size_t num_weights() const { return 0; }
   // params/grads point at num_params() values inside the network's buffers.
   virtual void bind(T* params, T* grads) { (void)params, (void)grads; }
   virtual void init(InitKind kind, double gain, std::mt19937_64& rng) { (void)kind, (void)gain, (void)rng; }

@@ -57,6 +57,13 @@ void Sequential<T>::bind_external(T* params, T* grads) {
 }
 
 template <class T>
+std::size_t Sequential<T>::param_offset(std::size_t i) const {
+  std::size_t off = 0;
+  for (std::size_t k = 0; k < i && k < layers_.size(); ++k) off += layers_[k]->num_params();
+  return off;
+}
+
+template <class T>
 void Sequential<T>::init(InitKind kind, double gain, double last_gain, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::size_t last = 0;

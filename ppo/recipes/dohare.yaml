@@ -6,7 +6,6 @@
 # not say), no gradient clipping,
 # no observation or reward normalisation. Their non-stationary Adam: --set beta1=0.99 --set
 # beta2=0.99; their L2 config adds --set weight_decay=1e-3 (coupled, as torch.optim.Adam's).
-# One difference: their advantages are normalised over the whole batch, Kerb's per minibatch.
 trunk: mlp
 mlp_hidden: [256, 256]
 activation: relu
@@ -27,6 +26,7 @@ entropy_coef: 0
 max_grad_norm: 0
 target_kl: 0
 norm_adv: true
+norm_adv_over: batch
 optimizer: adam
 lr: 1e-4
 lr_schedule: constant
