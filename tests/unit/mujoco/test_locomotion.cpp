@@ -1,14 +1,18 @@
 // Kerb's locomotion tasks against what Gymnasium's own v4 code produced on this MuJoCo 2.2.2
 // (tests/data/mujoco-vectors): every number is compared for equality, bit for bit.
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "env/core/vector_env.h"
 #include "env/mujoco/locomotion.h"
 #include "env/mujoco/locomotion_env.h"
 #include "env/mujoco/offscreen.h"
@@ -320,4 +324,52 @@ TEST(Offscreen, RendersTheRobotAndFollowsItsMotion) {
   for (int t = 0; t < 20; ++t) env.step(a.data());
   const cv::Mat later = camera.render(env.mutable_data(), ke::chase_camera(ke::LocomotionTask::kHopper));
   EXPECT_GT(cv::norm(first, later, cv::NORM_L1), 1000.0);  // the legs moved
+}
+
+TEST(LocomotionEnv, FrictionDrawsAreNumpysLogUniform) {
+  // /usr/bin/python3: np.exp(np.random.default_rng(7).uniform(np.log(0.02), np.log(2), 4))
+  const double numpy[] = {0x1.6c5a0db3960cfp-2, 0x1.3eee7de18f716p+0, 0x1.6c7a5f3046fd0p-1, 0x1.ce34649031c2ep-5};
+  const auto f = ke::log_uniform_frictions(7, 4, 0.02, 2.0);
+  ASSERT_EQ(f.size(), 4u);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(f[k], numpy[k], 1e-15 * numpy[k]) << k;  // exp may differ by an ulp
+  EXPECT_THROW(ke::log_uniform_frictions(7, 4, 0.0, 2.0), std::invalid_argument);
+}
+
+TEST(LocomotionEnv, FrictionScheduleChangesAtTheFirstResetOfEachRegime) {
+  const auto cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kAnt);
+  ke::LocomotionEnv env(cfg, ke::FrictionSchedule{50, {0.1, 0.5}});
+  std::vector<float> obs(env.spec().obs_size());
+  const std::vector<float> a(8, 0.f);
+  env.reset(1, obs.data());
+  EXPECT_EQ(env.floor_friction(), 0.1);
+  for (int t = 0; t < 80; ++t) env.step(a.data(), obs.data());
+  EXPECT_EQ(env.floor_friction(), 0.1);  // past the boundary, but the episode goes on
+  env.reset(2, obs.data());
+  EXPECT_EQ(env.floor_friction(), 0.5);
+  for (int t = 0; t < 100; ++t) env.step(a.data(), obs.data());
+  env.reset(3, obs.data());
+  EXPECT_EQ(env.floor_friction(), 0.5);  // the last value repeats
+  EXPECT_THROW(ke::LocomotionEnv(cfg, ke::FrictionSchedule{10, {}}), std::invalid_argument);
+}
+
+TEST(LocomotionEnv, ResumeRebuildsTheFrictionRegime) {
+  auto cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kAnt);
+  cfg.max_episode_steps = 60;  // episodes begin at steps 0, 60, 120, ...
+  auto make = [&](int) { return std::make_unique<ke::LocomotionEnv>(cfg, ke::FrictionSchedule{200, {1.0, 0.05, 2.0}}); };
+  ke::VectorEnv a(1, make), b(1, make);
+  a.reset(9);
+  const std::vector<float> act(8, 0.5f);
+  std::stringstream state;
+  for (int t = 0; t < 500; ++t) {
+    a.step(act.data());
+    if (t == 250) a.save_state(state);  // inside the episode begun at step 240, on friction 0.05
+  }
+  b.load_state(state);
+  const auto& ea = dynamic_cast<ke::LocomotionEnv&>(a.env(0));
+  const auto& eb = dynamic_cast<ke::LocomotionEnv&>(b.env(0));
+  EXPECT_EQ(eb.floor_friction(), 0.05);
+  for (int t = 251; t < 500; ++t) b.step(act.data());
+  EXPECT_EQ(ea.floor_friction(), 2.0);  // the episode begun at step 420
+  EXPECT_EQ(eb.floor_friction(), 2.0);
+  EXPECT_EQ(std::memcmp(a.obs(), b.obs(), a.spec().obs_bytes()), 0);
 }

@@ -45,6 +45,15 @@ TEST(Config, ErrorsNameTheKeyOrLine) {
   c = defaults_for("pendulum");
   c.trunk = "nature";
   EXPECT_NE(error_of([&] { validate(c); }).find("must be mlp for pendulum"), std::string::npos);
+  c = defaults_for("ant");
+  c.norm_adv_over = "epoch";
+  EXPECT_NE(error_of([&] { validate(c); }).find("'norm_adv_over' must be minibatch or batch"), std::string::npos);
+  c = defaults_for("ant");
+  c.friction_low = 3;
+  EXPECT_NE(error_of([&] { validate(c); }).find("'friction_low'"), std::string::npos);
+  c = defaults_for("pendulum");
+  c.friction_change_every = 1000;
+  EXPECT_NE(error_of([&] { validate(c); }).find("are for the MuJoCo tasks, not pendulum"), std::string::npos);
   EXPECT_EQ(error_of([&] { validate(defaults_for("carracing")); }), "no error");
   EXPECT_EQ(error_of([&] { validate(defaults_for("pendulum")); }), "no error");
 }

@@ -1,5 +1,6 @@
 // Short seeded Pendulum runs: learning improves the held-out return, and a run paused and resumed
 // from its checkpoint ends bit for bit where the uninterrupted run ends.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ppo/csv_table.h"
 #include "ppo/evaluate.h"
 #include "ppo/trainer.h"
 
@@ -140,6 +142,42 @@ TEST(Training, HopperLearnsAndResumesBitForBit) {
     FAIL() << "a truncated normaliser was accepted";
   } catch (const std::runtime_error& err) {
     EXPECT_NE(std::string(err.what()).find("model.bin: observation normaliser is truncated"), std::string::npos) << err.what();
+  }
+  fs::remove_all(root);
+}
+
+// Dohare's recipe on the slippery Ant: a run paused and resumed across a friction change ends where
+// the straight run does, and every update logs the plasticity diagnostics.
+TEST(Training, SlipperyAntResumesAcrossAFrictionChangeAndLogsPlasticity) {
+  PpoConfig c = defaults_for("ant");
+  apply_yaml_file(c, recipe_path("dohare"));
+  ASSERT_EQ(c.norm_adv_over, "batch");
+  c.total_steps = 8192;
+  c.friction_change_every = 3000;
+  c.eval_every = 4096;
+  c.eval_episodes = 2;
+  c.checkpoint_every = 4096;
+  const fs::path root = fs::temp_directory_path() / "kerb_training_test_slippery";
+  fs::remove_all(root);
+  const fs::path a = root / "straight", b = root / "paused";
+  ASSERT_EQ(Trainer(c, a.string(), {"test"}).run(false), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(false, 4096), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(true), 0);
+  EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
+  EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));
+  EXPECT_EQ(read(a / "eval.csv"), read(b / "eval.csv"));
+
+  const CsvTable t = read_csv_table((a / "updates.csv").string());
+  for (const char* col : {"dead_frac", "approx_rank", "effective_rank", "weight_change", "abs_w_pi1", "abs_w_pi3", "abs_w_v3"})
+    ASSERT_GE(t.column(col), 0) << col;
+  ASSERT_EQ(t.rows.size(), 4u);
+  for (const auto& r : t.rows) {
+    EXPECT_GE(r[t.column("dead_frac")], 0);
+    EXPECT_LE(r[t.column("dead_frac")], 1);
+    EXPECT_GT(r[t.column("approx_rank")], 100);  // fresh LeCun features span most of the 256 units
+    EXPECT_LE(r[t.column("approx_rank")], 256);
+    EXPECT_GT(r[t.column("weight_change")], 0);
+    EXPECT_NEAR(r[t.column("abs_w_pi2")], 0.0625 * std::sqrt(2 / M_PI), 0.005);  // E|N(0, 1/256)|
   }
   fs::remove_all(root);
 }
