@@ -1,6 +1,7 @@
 #include "studies/report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <ostream>
@@ -13,6 +14,7 @@
 #include "ppo/csv_table.h"
 #include "ppo/plot.h"
 #include "ppo/provenance.h"
+#include "studies/binned.h"
 #include "studies/runner.h"
 
 namespace fs = std::filesystem;
@@ -51,9 +53,173 @@ ppo::Series mean_trace(const std::string& label, const std::vector<const RunCurv
   return s;
 }
 
+// The run's training returns and diagnostics per bin, and the collapse rule on the binned returns.
+void bin_run(const std::string& dir, const CollapseRule& rule, long width, long budget, RunCurve& rc) {
+  const int bins = bin_count(budget, width);
+  const auto ep = ppo::read_csv_table(dir + "/episodes.csv");
+  rc.train_binned = bin_rows(ep.col("step"), ep.col("return"), width, bins);
+  std::vector<double> x, y;
+  for (int b = 0; b < bins; ++b) {
+    rc.train_bin_steps.push_back(static_cast<double>(std::min<long>((b + 1L) * width, budget)));
+    if (std::isfinite(rc.train_binned[b])) x.push_back(rc.train_bin_steps.back()), y.push_back(rc.train_binned[b]);
+  }
+  if (!y.empty()) rc.train_metrics = curve_metrics(x, y, rule);
+  rc.diag_binned.assign(plasticity_diagnostics().size(), std::vector<double>(bins, std::nan("")));
+  if (!fs::exists(dir + "/updates.csv")) return;
+  const auto up = ppo::read_csv_table(dir + "/updates.csv");
+  for (std::size_t k = 0; k < plasticity_diagnostics().size(); ++k) {
+    const auto& d = plasticity_diagnostics()[k];
+    const std::string col = diagnostic_column(d, up.header);
+    if (!col.empty()) rc.diag_binned[k] = bin_rows(up.col("step"), up.col(col), width, bins, d.reduce);
+  }
+}
+
+// Mean over runs per bin with a bootstrap CI band: the aggregate line of a binned plot.
+ppo::Series binned_band(const std::string& label, const std::vector<const std::vector<double>*>& runs,
+                        const std::vector<double>& steps, cv::Scalar color, BootstrapOptions boot) {
+  ppo::Series s{label, {}, {}, color, 2, {}, {}};
+  boot.reps = std::min(boot.reps, 2000);  // per point: a band, not a headline number
+  for (std::size_t b = 0; b < steps.size(); ++b) {
+    const auto v = bin_across(runs, b);
+    if (v.empty()) continue;
+    const Interval iv = bootstrap_ci(v, [](const std::vector<double>& x) { return mean(x); }, boot);
+    s.x.push_back(steps[b]), s.y.push_back(iv.point), s.y_lo.push_back(iv.lo), s.y_hi.push_back(iv.hi);
+  }
+  return s;
+}
+
+// The first and the last bin with a value in every run (the runs' common span).
+std::pair<long, long> common_bins(const std::vector<const std::vector<double>*>& runs) {
+  long first = -1, last = -1;
+  if (runs.empty()) return {first, last};
+  for (std::size_t b = 0; b < runs[0]->size(); ++b)
+    if (bin_across(runs, b).size() == runs.size()) {
+      if (first < 0) first = static_cast<long>(b);
+      last = static_cast<long>(b);
+    }
+  return {first, last};
+}
+
+std::vector<const RunCurve*> runs_of(const StudyReport& rep, const std::string& config) {
+  std::vector<const RunCurve*> v;
+  for (const auto& r : rep.runs)
+    if (r.config == config) v.push_back(&r);
+  return v;
+}
+
+// P(a run of the row's config ends higher than one of the column's), every pair of configs.
+std::string pairwise_table(const StudySpec& spec, const StudyReport& rep) {
+  if (rep.configs.size() < 2) return "";
+  std::string md = fmt::format(
+      "### P(improvement) between configs\n\nP(row > column): the probability that a run of the row's config ends "
+      "(final score) higher than a run of the column's, with its {:.0f}% bootstrap CI.\n\n| | ",
+      100 * spec.bootstrap.confidence);
+  for (const auto& c : rep.configs) md += c.name + " | ";
+  md += "\n|---|" + [&] {
+    std::string d;
+    for (std::size_t i = 0; i < rep.configs.size(); ++i) d += "---|";
+    return d;
+  }() + "\n";
+  for (const auto& a : rep.configs) {
+    md += "| " + a.name + " | ";
+    const auto fa = metric_of(runs_of(rep, a.name), &CurveMetrics::final);
+    for (const auto& b : rep.configs) {
+      if (a.name == b.name) {
+        md += "- | ";
+        continue;
+      }
+      md += ci(prob_improvement_ci(fa, metric_of(runs_of(rep, b.name), &CurveMetrics::final), spec.bootstrap), "{:.2f}") +
+            " | ";
+    }
+    md += "\n";
+  }
+  return md + "\n";
+}
+
+std::string binned_tables(const StudySpec& spec, const StudyReport& rep) {
+  const auto& rule = spec.collapse;
+  const int pct = int(std::lround(100 * spec.bootstrap.confidence));
+  std::string md = fmt::format(
+      "## Training-episode returns per {} steps\n\nDohare et al.'s measure: the returns of the training episodes "
+      "(stochastic policy), averaged within bins of {} agent steps by the step each episode ended at, then over "
+      "seeds, with a {}% bootstrap CI of the mean. The collapse rule above is applied to each run's binned curve, "
+      "its windows counted in bins (smoothed over {}, final = the last {}).\n\n"
+      "| config | runs | final [{}% CI] | peak [CI] | collapsed [CI] | not learning |\n|---|---|---|---|---|---|\n",
+      spec.train_bin, spec.train_bin, pct, rule.smooth, rule.final_window, pct);
+  for (const auto& c : rep.configs)
+    md += fmt::format("| {} | {} | {} | {} | {}/{} = {} | {} |\n", c.name, c.runs, ci(c.train_final), ci(c.train_peak),
+                      c.train_collapsed, c.runs, ci(c.train_collapse_rate, "{:.2f}"), c.train_not_learning);
+  md += "\n![training returns](train_curves.png)\n\n## Plasticity diagnostics\n\nPer update (ppo/plasticity.h), "
+        "binned like the returns; each cell is the first bin -> the last bin, means over seeds with the last bin's "
+        "CI.\n\n| config |";
+  const auto& diags = plasticity_diagnostics();
+  for (const auto& d : diags) md += " " + d.column + " |";
+  md += "\n|---|";
+  for (std::size_t k = 0; k < diags.size(); ++k) md += "---|";
+  md += "\n";
+  for (const auto& c : rep.configs) {
+    md += "| " + c.name + " |";
+    for (std::size_t k = 0; k < diags.size(); ++k)
+      md += fmt::format(" {:.3g} -> {:.3g} [{:.3g}, {:.3g}] |", c.diag_first[k].point, c.diag_last[k].point,
+                        c.diag_last[k].lo, c.diag_last[k].hi);
+    md += "\n";
+  }
+  md += "\n";
+  for (const auto& d : diags) md += fmt::format("![{0}](diag_{0}.png)\n\n", d.column);
+  return md;
+}
+
+// train_curves.csv/png, diagnostics.csv and diag_<name>.png.
+void write_binned(const StudySpec& spec, const StudyReport& rep) {
+  const int pct = int(std::lround(100 * spec.bootstrap.confidence));
+  const auto& diags = plasticity_diagnostics();
+  std::vector<ppo::Series> train;
+  std::vector<std::vector<ppo::Series>> diag(diags.size());
+  std::string train_csv = "config,step,runs,mean,lo,hi\n", diag_csv = "config,diagnostic,step,runs,mean,lo,hi\n";
+  auto rows = [](const std::string& prefix, const ppo::Series& s, std::size_t n) {
+    std::string out;
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      out += fmt::format("{},{:.0f},{},{:.6g},{:.6g},{:.6g}\n", prefix, s.x[i], n, s.y[i], s.y_lo[i], s.y_hi[i]);
+    return out;
+  };
+  for (std::size_t ci_ = 0; ci_ < rep.configs.size(); ++ci_) {
+    const auto& c = rep.configs[ci_];
+    const cv::Scalar col = palette(ci_);
+    const auto runs = runs_of(rep, c.name);
+    const auto& steps = runs[0]->train_bin_steps;
+    std::vector<const std::vector<double>*> traces;
+    for (const auto* r : runs) {
+      traces.push_back(&r->train_binned);
+      ppo::Series seed{"", {}, {}, faint(col), 1, {}, {}};
+      for (std::size_t b = 0; b < steps.size(); ++b)
+        if (std::isfinite(r->train_binned[b])) seed.x.push_back(steps[b]), seed.y.push_back(r->train_binned[b]);
+      train.push_back(seed);
+    }
+    train.push_back(binned_band(fmt::format("{} (mean of {}, {}% CI)", c.name, runs.size(), pct), traces, steps, col,
+                                spec.bootstrap));
+    train_csv += rows(c.name, train.back(), runs.size());
+    for (std::size_t k = 0; k < diags.size(); ++k) {
+      std::vector<const std::vector<double>*> t;
+      for (const auto* r : runs) t.push_back(&r->diag_binned[k]);
+      diag[k].push_back(binned_band(c.name, t, steps, col, spec.bootstrap));
+      diag_csv += rows(c.name + "," + diags[k].column, diag[k].back(), runs.size());
+    }
+  }
+  std::stable_partition(train.begin(), train.end(), [](const ppo::Series& s) { return s.label.empty(); });
+  ppo::write_line_plot(spec.out + "/train_curves.png",
+                       fmt::format("{}: training-episode return per {} steps (seeds faint)", spec.name, spec.train_bin),
+                       "agent steps", "return", train, 1000, 560);
+  for (std::size_t k = 0; k < diags.size(); ++k)
+    ppo::write_line_plot(spec.out + "/diag_" + diags[k].column + ".png",
+                         fmt::format("{} (mean over seeds, {}% CI)", diags[k].title, pct), "agent steps", diags[k].unit,
+                         diag[k], 1000, 500);
+  env::write_file_atomic(spec.out + "/train_curves.csv", train_csv);
+  env::write_file_atomic(spec.out + "/diagnostics.csv", diag_csv);
+}
+
 }  // namespace
 
-RunCurve load_run_curve(const std::string& dir, const CollapseRule& rule) {
+RunCurve load_run_curve(const std::string& dir, const CollapseRule& rule, long train_bin, long budget) {
   RunCurve rc;
   const auto ev = ppo::read_csv_table(dir + "/eval.csv");
   rc.steps = ev.col("step");
@@ -71,6 +237,7 @@ RunCurve load_run_curve(const std::string& dir, const CollapseRule& rule) {
       rc.max_max_step_over_lr = std::max(rc.max_max_step_over_lr, rc.max_step_over_lr[i]);
     }
   }
+  if (train_bin > 0) bin_run(dir, rule, train_bin, budget, rc);
   return rc;
 }
 
@@ -99,6 +266,28 @@ ConfigSummary summarise(const std::string& name, const std::vector<const RunCurv
     s.frac_exceeds += r->mean_frac_exceeds / double(runs.size());
   }
   s.collapse_rate = wilson_ci(s.collapsed, s.runs, boot.confidence);
+  s.binned = !runs[0]->train_binned.empty();
+  if (s.binned) {
+    std::vector<double> tf, tp;
+    for (const auto* r : runs) {
+      tf.push_back(r->train_metrics.final), tp.push_back(r->train_metrics.peak);
+      s.train_collapsed += r->train_metrics.verdict == Verdict::kCollapsed;
+      s.train_not_learning += r->train_metrics.verdict == Verdict::kNotLearning;
+    }
+    s.train_final = bootstrap_ci(tf, mean_stat, boot);
+    s.train_peak = bootstrap_ci(tp, mean_stat, boot);
+    s.train_collapse_rate = wilson_ci(s.train_collapsed, s.runs, boot.confidence);
+    for (std::size_t k = 0; k < plasticity_diagnostics().size(); ++k) {
+      std::vector<const std::vector<double>*> traces;
+      for (const auto* r : runs) traces.push_back(&r->diag_binned[k]);
+      const auto [first, last] = common_bins(traces);
+      const auto at = [&](long b) {
+        return b < 0 ? Interval{NAN, NAN, NAN} : bootstrap_ci(bin_across(traces, static_cast<std::size_t>(b)), mean_stat, boot);
+      };
+      s.diag_first.push_back(at(first));
+      s.diag_last.push_back(at(last));
+    }
+  }
   if (!baseline.empty()) s.p_improve = prob_improvement_ci(finals, metric_of(baseline, &CurveMetrics::final), boot);
   return s;
 }
@@ -110,7 +299,7 @@ StudyReport build_report(const StudySpec& spec) {
       ++rep.unfinished;
       continue;
     }
-    RunCurve rc = load_run_curve(run_dir(spec, *st.run), spec.collapse);
+    RunCurve rc = load_run_curve(run_dir(spec, *st.run), spec.collapse, spec.train_bin, spec.budget);
     rc.id = st.run->id;
     rc.config = st.run->config;
     rc.seed = st.run->seed;
@@ -224,6 +413,8 @@ void write_report(const StudySpec& spec, std::ostream& log) {
                       c.max_step_over_lr, c.frac_exceeds);
   md += "\n![learning curves](curves.png)\n\n![collapse rate](collapse_rate.png)\n\n"
         "![max step / lr](update_max_step.png)\n\n![fraction of steps > lr](update_frac_exceeds.png)\n\n";
+  md += pairwise_table(spec, rep);
+  if (spec.train_bin > 0 && !rep.configs.empty()) md += binned_tables(spec, rep);
   md += "## Runs\n\n| run | status | verdict | peak | at step | final | drop | max drawdown | CVaR drawdown |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rep.runs) {
@@ -273,6 +464,7 @@ void write_report(const StudySpec& spec, std::ostream& log) {
                        "max |dtheta| / lr", max_step, 1000, 500);
   ppo::write_line_plot(out + "/update_frac_exceeds.png", "fraction of coordinates with |step| > lr (mean over seeds)",
                        "agent steps", "fraction", frac, 1000, 500);
+  if (spec.train_bin > 0) write_binned(spec, rep);
   log << fmt::format("study report: {} finished runs -> {}/summary.md\n", rep.runs.size(), out);
 }
 

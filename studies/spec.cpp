@@ -162,7 +162,8 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   }
   if (!root.IsMap()) throw std::invalid_argument(path + ": a study file is a YAML mapping (name:, base:, configs:, ...)");
   std::vector<std::string> allowed = {"name", "description", "base", "configs", "grid", "zip", "seeds", "budget",
-                                      "eval", "workers", "threads", "out", "collapse", "bootstrap", "baseline"};
+                                      "eval", "workers", "threads", "out", "collapse", "bootstrap", "baseline",
+                                      "train_bin"};
   allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
   check_keys(root, path, "the study file", allowed);
 
@@ -312,6 +313,11 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
     if (s.bootstrap.reps < 100 || s.bootstrap.reps > 1'000'000) fail(path, b, "'bootstrap.reps' must be in [100, 1e6]");
     if (!(s.bootstrap.confidence > 0.5 && s.bootstrap.confidence < 1))
       fail(path, b, "'bootstrap.confidence' must be in (0.5, 1)");
+  }
+  if (root["train_bin"]) {
+    s.train_bin = as_number<long>(root["train_bin"], path, "train_bin");
+    if (s.train_bin < 0 || s.train_bin > s.budget)
+      fail(path, root["train_bin"], "'train_bin' must be in [0, budget] agent steps (0: no binned curves)");
   }
   s.baseline = s.configs.front().name;
   if (root["baseline"]) {

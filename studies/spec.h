@@ -17,6 +17,8 @@
 //   collapse: {smooth: 3, final_window: 3, threshold: 500, delta: 0.3, floor: 0, cvar_alpha: 0.05}
 //   bootstrap: {reps: 10000, confidence: 0.95, seed: 0}
 //   baseline: adam                   # the config others are compared against (default: the first)
+//   train_bin: 250000                # also report training-episode returns and the per-update
+//                                    # diagnostics binned per this many steps (default 0: off)
 //
 // Configs = (configs, or one unnamed config) x grid x zip. A config's name is its `name` plus
 // "key=value" for each grid and zip axis; it names the run directories, so it must be unique.
@@ -52,7 +54,7 @@ struct StudySpec {
   std::string path, text, name, description, out, baseline;
   std::vector<StudyConfig> configs;
   std::vector<std::uint64_t> seeds;
-  long budget = 0, eval_every = 0;
+  long budget = 0, eval_every = 0, train_bin = 0;
   int eval_episodes = 0, workers = 1, threads = 1;
   CollapseRule collapse;
   BootstrapOptions bootstrap;

@@ -9,6 +9,7 @@
 #include <fcntl.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "env/core/file_io.h"
+#include "studies/binned.h"
 #include "studies/report.h"
 #include "studies/runner.h"
 
@@ -132,5 +134,47 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
     EXPECT_NE(std::string(e.what()).find("adam-s1: beta2: 0.999 -> 0.99"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("--restart-changed"), std::string::npos);
   }
+  fs::remove_all(dir);
+}
+
+TEST(StudyReport, BinnedTrainingCurvesDiagnosticsAndPairwiseComparisons) {
+  const fs::path dir = fresh_dir("binned");
+  std::string text = tiny_study((dir / "out").string(), 16384, 2, "  - {name: ns, beta1: 0.99, beta2: 0.99}\n");
+  text += "train_bin: 4096\n";
+  const StudySpec s = write_and_load(dir, text);
+  std::ostringstream log;
+  RunOptions opt;
+  opt.ppo_train = KERB_PPO_TRAIN_BIN;
+  ASSERT_EQ(run_study(s, opt, log), 0) << log.str();
+  const StudyReport rep = build_report(s);
+  ASSERT_EQ(rep.runs.size(), 4u);
+  for (const auto& r : rep.runs) {
+    ASSERT_EQ(r.train_binned.size(), 4u) << r.id;
+    ASSERT_EQ(r.diag_binned.size(), plasticity_diagnostics().size());
+    for (const auto& d : r.diag_binned)
+      for (double v : d) EXPECT_TRUE(std::isfinite(v)) << r.id;  // every update logged every diagnostic
+  }
+  // Bin 0 is the mean return of the episodes that ended within the first 4096 steps.
+  const auto& r0 = rep.runs[0];
+  std::ifstream ep(s.out + "/runs/" + r0.id + "/episodes.csv");
+  std::string line;
+  std::getline(ep, line);
+  double sum = 0;
+  int n = 0;
+  while (std::getline(ep, line)) {
+    std::stringstream ss(line);
+    std::string update, step, env, ret;
+    std::getline(ss, update, ','), std::getline(ss, step, ','), std::getline(ss, env, ','), std::getline(ss, ret, ',');
+    if (std::stol(step) <= 4096) sum += std::stod(ret), ++n;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(r0.train_binned[0], sum / n, 1e-3);
+  const std::string md = kerb::env::read_file(s.out + "/summary.md");
+  for (const char* part : {"## Training-episode returns per 4096 steps", "## Plasticity diagnostics",
+                           "### P(improvement) between configs", "| adam | - |", "diag_dead_frac.png"})
+    EXPECT_NE(md.find(part), std::string::npos) << part;
+  for (const char* f : {"train_curves.png", "train_curves.csv", "diagnostics.csv", "diag_dead_frac.png",
+                        "diag_approx_rank.png", "diag_weight_change.png"})
+    EXPECT_TRUE(fs::exists(s.out + "/" + f)) << f;
   fs::remove_all(dir);
 }
