@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -42,6 +43,12 @@
 namespace kerb::ppo {
 namespace fs = std::filesystem;
 using clock_type = std::chrono::steady_clock;
+
+namespace {
+volatile std::sig_atomic_t g_pause = 0;
+}  // namespace
+
+void request_pause() { g_pause = 1; }
 
 namespace {
 
@@ -719,6 +726,12 @@ struct Trainer::Impl {
         while (next_ckpt <= global_step) next_ckpt += cfg.checkpoint_every;
       }
       progress(sps, false);
+      if (g_pause && update < num_updates) {
+        checkpoint();
+        std::cout << fmt::format("\nppo-train: paused by a signal at step {}, checkpointed; continue with --resume {}\n",
+                                 global_step, dir);
+        return kExitPaused;
+      }
       if (stop_after > 0 && global_step >= stop_after && update < num_updates) {
         checkpoint();
         std::cout << fmt::format("\nppo-train: paused at step {} (--stop-after); continue with --resume {}\n",

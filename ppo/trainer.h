@@ -15,6 +15,12 @@
 
 namespace kerb::ppo {
 
+// Asks a running Trainer to stop at the end of its current update, checkpoint, and return
+// kExitPaused; --resume then continues exactly. Async-signal-safe: ppo-train calls it from its
+// SIGINT, SIGTERM and SIGUSR1 handlers (Slurm sends one before a time limit, a requeue or a cancel).
+void request_pause();
+constexpr int kExitPaused = 75;  // EX_TEMPFAIL: checkpointed but not finished
+
 struct RunInfo {
   std::string command;  // how the run was started, for run.json
 };
@@ -26,8 +32,10 @@ class Trainer {
   // Starts fresh, or continues from out_dir/checkpoint.bin when resume is set. stop_after > 0
   // checkpoints and returns once that many agent steps are done (a long run split over sessions;
   // --resume continues it exactly). Returns 0 on success, 3 when the run stopped on a non-finite
-  // loss or gradient.
+  // loss or gradient, kExitPaused after a request_pause().
   int run(bool resume, long stop_after = 0);
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
 
  private:
   struct Impl;

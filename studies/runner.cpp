@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -23,6 +24,7 @@
 #include "env/core/file_io.h"
 #include "ppo/provenance.h"
 #include "studies/report.h"
+#include "studies/slurm_backend.h"
 
 namespace fs = std::filesystem;
 
@@ -34,9 +36,9 @@ void on_signal(int) { g_stop = 1; }
 
 using Clock = std::chrono::steady_clock;
 
-std::string manifest_path(const StudySpec& s) { return s.out + "/manifest.json"; }
 
-// The last data row of a run's updates.csv: (step, time_s), or zeros.
+}  // namespace
+
 std::pair<long, double> last_update(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(dir + "/updates.csv", ec)) return {0, 0};
@@ -61,6 +63,8 @@ std::pair<long, double> last_update(const std::string& dir) {
   }
 }
 
+namespace {
+
 // "key: value" lines of two resolved configs -> "key: a -> b; ...".
 std::string config_diff(const std::string& before, const std::string& after) {
   auto parse = [](const std::string& text) {
@@ -83,6 +87,8 @@ std::string config_diff(const std::string& before, const std::string& after) {
   return out.empty() ? "formatting only" : out;
 }
 
+}  // namespace
+
 std::string log_tail(const std::string& path, int lines) {
   std::string text;
   try {
@@ -104,7 +110,17 @@ std::string log_tail(const std::string& path, int lines) {
   return out;
 }
 
-}  // namespace
+DirLock& DirLock::operator=(DirLock&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.fd_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+DirLock::~DirLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
 
 int lock_directory(const std::string& out) {
   fs::create_directories(out);
@@ -116,8 +132,6 @@ int lock_directory(const std::string& out) {
   }
   return fd;
 }
-
-namespace {
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log_path, bool passive_omp) {
   const pid_t parent = ::getpid();
@@ -152,9 +166,26 @@ std::string fmt_duration(double s) {
   return fmt::format("{}s", t);
 }
 
-}  // namespace
+std::vector<std::string> ppo_train_args(const std::string& ppo_train, const std::string& dir) {
+  std::vector<std::string> args{ppo_train};
+  if (fs::exists(dir + "/checkpoint.bin")) args.insert(args.end(), {"--resume", dir});
+  else args.insert(args.end(), {"--config", dir + "/study.yaml", "--out", dir});
+  return args;
+}
+
+void write_result(const std::string& dir, const StudyRun& run, RunStatus status, int exit_code, double wall_s,
+                  int attempts, const std::string& ended) {
+  nlohmann::ordered_json res{{"run", run.id},          {"config", run.config},  {"seed", run.seed},
+                             {"status", to_string(status)}, {"exit_code", exit_code}, {"wall_s", wall_s},
+                             {"attempts", attempts},   {"ended", ended}};
+  env::write_file_atomic(dir + "/result.json", res.dump(2) + "\n");
+  // The checkpoint only serves a resume; a finished run keeps model.bin and its curves.
+  std::error_code ec;
+  fs::remove(dir + "/checkpoint.bin", ec);
+}
 
 std::string run_dir(const StudySpec& spec, const StudyRun& run) { return spec.out + "/runs/" + run.id; }
+std::string manifest_path(const StudySpec& s) { return s.out + "/manifest.json"; }
 
 std::vector<RunState> scan_runs(const StudySpec& spec) {
   const Manifest m = load_manifest(manifest_path(spec));
@@ -185,19 +216,18 @@ std::vector<RunState> scan_runs(const StudySpec& spec) {
   return states;
 }
 
-int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
-  if (!fs::exists(opt.ppo_train))
-    throw std::invalid_argument("ppo-train not found at '" + opt.ppo_train + "'; build it or pass --ppo-train PATH");
-  const int lock = lock_directory(spec.out);
-  if (lock < 0)
+PreparedStudy prepare_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
+  DirLock lock(lock_directory(spec.out));
+  if (!lock.held())
     throw std::runtime_error("another `study run` is working in '" + spec.out + "'; wait for it or stop it first");
   fs::create_directories(spec.out + "/runs");
 
   std::vector<RunState> states = scan_runs(spec);
   // A study file edited so that a run's config changed: say so, and redo only when asked.
   std::string changed;
+  std::set<std::string> discarded;
   for (const auto& st : states)
-    if (st.changed) changed += fmt::format("\n  {}: {}", st.run->id, st.diff);
+    if (st.changed) changed += fmt::format("\n  {}: {}", st.run->id, st.diff), discarded.insert(st.run->id);
   if (!changed.empty()) {
     if (!opt.restart_changed)
       throw std::invalid_argument(fmt::format(
@@ -214,8 +244,7 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
 
   Manifest m = load_manifest(manifest_path(spec));
   if (m.created.empty()) m.created = now_utc();
-  for (const auto& st : states)
-    if (st.changed) m.runs.erase(st.run->id);  // its attempts and times were of another config
+  for (const auto& id : discarded) m.runs.erase(id);  // its attempts and times were of another config
   if (changed.empty() && !m.study_hash.empty() && m.study_hash != hash_text(spec.text))
     log << fmt::format("study: {} changed since the last run (hash {} -> {}); no run's config changed, so finished "
                        "runs stand\n", spec.path, m.study_hash, hash_text(spec.text));
@@ -233,11 +262,23 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
     if (st.status == RunStatus::kRunning) r.status = RunStatus::kPending;  // no one holds the lock: stale
     else r.status = st.status;
   }
+  m.updated = now_utc();
+  save_manifest(manifest_path(spec), m);
+  return {std::move(lock), std::move(states), std::move(m)};
+}
+
+
+int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
+  if (!fs::exists(opt.ppo_train))
+    throw std::invalid_argument("ppo-train not found at '" + opt.ppo_train + "'; build it or pass --ppo-train PATH");
+  if (spec.backend == "slurm") return run_study_slurm(spec, opt, log);
+  PreparedStudy prep = prepare_study(spec, opt, log);
+  const std::vector<RunState>& states = prep.states;
+  Manifest& m = prep.m;
   auto save = [&] {
     m.updated = now_utc();
     save_manifest(manifest_path(spec), m);
   };
-  save();
 
   // Seed-major order: every config gets its first seed before any gets its second, so a study cut
   // short still compares all configs.
@@ -273,10 +314,8 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
     fs::create_directories(dir);
     const std::string yaml = ppo::to_yaml(run->cfg);
     env::write_file_atomic(dir + "/study.yaml", yaml);
-    std::vector<std::string> args{opt.ppo_train};
-    const bool resume = fs::exists(dir + "/checkpoint.bin");
-    if (resume) args.insert(args.end(), {"--resume", dir});
-    else args.insert(args.end(), {"--config", dir + "/study.yaml", "--out", dir});
+    const std::vector<std::string> args = ppo_train_args(opt.ppo_train, dir);
+    const bool resume = args[1] == "--resume";
     auto& r = m.runs[run->id];
     r.status = RunStatus::kRunning;
     r.attempts += 1;
@@ -300,14 +339,7 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
     const bool ok = WIFEXITED(wstatus) && (WEXITSTATUS(wstatus) == 0 || WEXITSTATUS(wstatus) == 3);
     if (ok && fs::exists(dir + "/eval.csv")) {
       r.status = WEXITSTATUS(wstatus) == 0 ? RunStatus::kDone : RunStatus::kDiverged;
-      nlohmann::ordered_json res{{"run", c.run->id},         {"config", c.run->config},
-                                 {"seed", c.run->seed},      {"status", to_string(r.status)},
-                                 {"exit_code", r.exit_code}, {"wall_s", r.wall_s},
-                                 {"attempts", r.attempts},   {"ended", r.ended}};
-      env::write_file_atomic(dir + "/result.json", res.dump(2) + "\n");
-      // The checkpoint only serves a resume; a finished run keeps model.bin and its curves.
-      std::error_code ec;
-      fs::remove(dir + "/checkpoint.bin", ec);
+      write_result(dir, *c.run, r.status, r.exit_code, r.wall_s, r.attempts, r.ended);
       ++finished_now;
       log << fmt::format("study: {} {} in {} ({}/{} finished)\n", to_string(r.status), c.run->id, fmt_duration(wall),
                          done_before + finished_now, spec.runs.size());
@@ -341,7 +373,6 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
         else if (p < 0) break;
       }
       log << "study: interrupted; rerun the same command to continue from the checkpoints\n";
-      ::close(lock);
       return 130;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -365,7 +396,6 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
   log << fmt::format("study {}: {}/{} runs finished, {} failed\n", spec.name, done_before + finished_now,
                      spec.runs.size(), failed);
   if (opt.report) write_report(spec, log);
-  ::close(lock);
   return failed ? 2 : 0;
 }
 
@@ -403,8 +433,15 @@ void print_status(const StudySpec& spec, std::ostream& out) {
       out << fmt::format("  {}: {}/{} steps ({:.0f}%)\n", st.run->id, st.step, spec.budget, 100.0 * st.step / spec.budget);
   for (const auto& st : states)
     if (st.changed) out << fmt::format("  {}: the study file changed its config ({})\n", st.run->id, st.diff);
+  if (spec.backend == "slurm") print_slurm_status(spec, out);
   out << fmt::format("ETA {} of training at {} worker(s) (from the runs' own steps/s)\n",
                      remaining > 0 ? fmt_duration(remaining / spec.workers) : std::string("0s"), spec.workers);
+}
+
+std::string self_path(const char* argv0) {
+  std::error_code ec;
+  const fs::path self = fs::canonical("/proc/self/exe", ec);
+  return ec ? fs::absolute(argv0).string() : self.string();
 }
 
 std::string default_ppo_train(const char* argv0) {

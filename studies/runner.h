@@ -10,6 +10,7 @@
 // success or a divergence: the mark of a finished run), and ppo-train's own files.
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "studies/manifest.h"
@@ -19,6 +20,8 @@ namespace kerb::studies {
 
 struct RunOptions {
   std::string ppo_train;         // the ppo-train binary
+  std::string study_bin;         // this `study` binary: what a Slurm task runs (`study task`)
+  bool detach = false;           // Slurm: submit and return
   bool restart_changed = false;  // discard and redo runs whose config the study file changed
   double progress_every_s = 30;  // a status line this often
   bool report = true;            // rebuild the report at the end
@@ -38,15 +41,56 @@ struct RunState {
 // What the disk says of every run of the spec (and the manifest, for failures).
 std::vector<RunState> scan_runs(const StudySpec& spec);
 std::string run_dir(const StudySpec& spec, const StudyRun& run);
-
-// `study status`: runs done/running/failed/pending per config, and an ETA.
-void print_status(const StudySpec& spec, std::ostream& out);
+std::string manifest_path(const StudySpec& spec);
 
 // An exclusive lock on DIR/.study.lock held until the returned fd is closed; -1 if another
 // process holds it.
 int lock_directory(const std::string& dir);
+// The same lock, released when the object goes (a throw cannot leak it).
+class DirLock {
+ public:
+  explicit DirLock(int fd = -1) : fd_(fd) {}
+  DirLock(DirLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  DirLock& operator=(DirLock&& o) noexcept;
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+  ~DirLock();
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_;
+};
+
+// The start every backend shares: the directory lock (throws if another `study run` holds it),
+// the scan of the runs, the changed-config check (throws unless opt.restart_changed, then discards
+// those runs), and the manifest brought up to date and saved.
+struct PreparedStudy {
+  DirLock lock;
+  std::vector<RunState> states;
+  Manifest m;
+};
+PreparedStudy prepare_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log);
+
+// `study status`: runs done/running/failed/pending per config, and an ETA.
+void print_status(const StudySpec& spec, std::ostream& out);
+
 
 // Default ppo-train: $KERB_PPO_TRAIN, else the one built beside this program.
 std::string default_ppo_train(const char* argv0);
+std::string self_path(const char* argv0);  // this program's own path (/proc/self/exe)
+
+// What every backend does the same way, so a run's files do not depend on the backend.
+// The ppo-train command of a run directory: --resume DIR when it holds a checkpoint, else a fresh
+// run from DIR/study.yaml.
+std::vector<std::string> ppo_train_args(const std::string& ppo_train, const std::string& dir);
+// Starts the command with stdout and stderr appended to log_path; the child gets SIGTERM when its
+// parent dies. passive_omp: OMP_WAIT_POLICY=passive (workers sharing cores).
+int spawn(const std::vector<std::string>& args, const std::string& log_path, bool passive_omp);
+// result.json, the mark of a finished run (done or diverged); the checkpoint is removed.
+void write_result(const std::string& dir, const StudyRun& run, RunStatus status, int exit_code, double wall_s,
+                  int attempts, const std::string& ended);
+std::string log_tail(const std::string& path, int lines);  // the last lines, joined by " | "
+std::pair<long, double> last_update(const std::string& dir);  // (step, time_s) of updates.csv's last row
+std::string fmt_duration(double seconds);                      // 1h02m, 3m05s, 42s
 
 }  // namespace kerb::studies

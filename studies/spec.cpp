@@ -111,6 +111,48 @@ std::string safe_name(std::string s) {
   return s;
 }
 
+void parse_slurm(const YAML::Node& sl, const std::string& path, SlurmOptions& o) {
+  if (!sl.IsMap()) fail(path, sl, "'slurm' must be a mapping {partition: ..., time: ..., ...}");
+  check_keys(sl, path, "slurm",
+             {"partition", "time", "cpus_per_task", "mem", "account", "qos", "sbatch_args", "signal_s", "max_attempts"});
+  auto text = [&](const char* key, std::string& out) {
+    if (!sl[key]) return;
+    if (!sl[key].IsScalar()) fail(path, sl[key], fmt::format("'slurm.{}' needs a value", key));
+    out = sl[key].as<std::string>();
+    if (out.empty() || out.find_first_of(" \t\n'\"") != std::string::npos)
+      fail(path, sl[key], fmt::format("'slurm.{}' must be one word, got '{}'", key, out));
+  };
+  text("partition", o.partition), text("time", o.time), text("mem", o.mem), text("account", o.account);
+  text("qos", o.qos);
+  if (!o.time.empty() && o.time.find_first_not_of("0123456789:-") != std::string::npos)
+    fail(path, sl["time"], "'slurm.time' is a Slurm time limit such as 90, 04:00:00 or 2-00:00:00, got '" + o.time + "'");
+  if (!o.mem.empty() && o.mem.find_first_not_of("0123456789KMGTkmgt") != std::string::npos)
+    fail(path, sl["mem"], "'slurm.mem' is a size such as 4G or 4000M, got '" + o.mem + "'");
+  if (sl["cpus_per_task"]) {
+    o.cpus_per_task = as_number<int>(sl["cpus_per_task"], path, "slurm.cpus_per_task");
+    if (o.cpus_per_task < 1 || o.cpus_per_task > 256) fail(path, sl["cpus_per_task"], "'slurm.cpus_per_task' must be in [1, 256]");
+  }
+  if (sl["signal_s"]) {
+    o.signal_s = as_number<int>(sl["signal_s"], path, "slurm.signal_s");
+    if (o.signal_s < 10 || o.signal_s > 65535) fail(path, sl["signal_s"], "'slurm.signal_s' must be in [10, 65535] seconds");
+  }
+  if (sl["max_attempts"]) {
+    o.max_attempts = as_number<int>(sl["max_attempts"], path, "slurm.max_attempts");
+    if (o.max_attempts < 1 || o.max_attempts > 100) fail(path, sl["max_attempts"], "'slurm.max_attempts' must be in [1, 100]");
+  }
+  if (const auto a = sl["sbatch_args"]) {
+    if (!a.IsSequence()) fail(path, a, "'slurm.sbatch_args' must be a list, e.g. [--constraint=avx512]");
+    for (const auto& v : a) {
+      const std::string arg = v.as<std::string>();
+      if (arg.rfind("-", 0) != 0) fail(path, v, "'slurm.sbatch_args' entries are sbatch options such as --gres=gpu:1, got '" + arg + "'");
+      for (const char* owned : {"--array", "--job-name", "-J", "--output", "-o", "--wrap", "--comment", "--signal", "--requeue"})
+        if (arg == owned || arg.rfind(std::string(owned) + "=", 0) == 0)
+          fail(path, v, fmt::format("'slurm.sbatch_args' cannot set {}: the study sets it", owned));
+      o.sbatch_args.push_back(arg);
+    }
+  }
+}
+
 }  // namespace
 
 std::string where(const std::string& path, const YAML::Node& node) {
@@ -163,7 +205,7 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   if (!root.IsMap()) throw std::invalid_argument(path + ": a study file is a YAML mapping (name:, base:, configs:, ...)");
   std::vector<std::string> allowed = {"name", "description", "base", "configs", "grid", "zip", "seeds", "budget",
                                       "eval", "workers", "threads", "out", "collapse", "bootstrap", "baseline",
-                                      "train_bin"};
+                                      "train_bin", "backend", "slurm"};
   allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
   check_keys(root, path, "the study file", allowed);
 
@@ -319,6 +361,11 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
     if (s.train_bin < 0 || s.train_bin > s.budget)
       fail(path, root["train_bin"], "'train_bin' must be in [0, budget] agent steps (0: no binned curves)");
   }
+  if (root["backend"]) {
+    s.backend = root["backend"].as<std::string>();
+    if (s.backend != "local" && s.backend != "slurm") fail(path, root["backend"], "'backend' must be local or slurm");
+  }
+  if (const auto sl = root["slurm"]) parse_slurm(sl, path, s.slurm);
   s.baseline = s.configs.front().name;
   if (root["baseline"]) {
     s.baseline = root["baseline"].as<std::string>();

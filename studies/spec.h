@@ -17,6 +17,9 @@
 //   collapse: {smooth: 3, final_window: 3, threshold: 500, delta: 0.3, floor: 0, cvar_alpha: 0.05}
 //   bootstrap: {reps: 10000, confidence: 0.95, seed: 0}
 //   baseline: adam                   # the config others are compared against (default: the first)
+//   backend: local                   # local (ppo-train processes here) | slurm (a job array)
+//   slurm: {partition: gpu, time: "04:00:00", cpus_per_task: 2, mem: 4G, account: lab, qos: normal,
+//           sbatch_args: [--constraint=avx512], signal_s: 120, max_attempts: 3}
 //   train_bin: 250000                # also report training-episode returns and the per-update
 //                                    # diagnostics binned per this many steps (default 0: off)
 //
@@ -50,11 +53,22 @@ struct StudyRun {
   ppo::PpoConfig cfg;  // resolved and validated
 };
 
+// How a study's runs reach Slurm (studies/slurm.h). Empty strings leave sbatch's defaults.
+struct SlurmOptions {
+  std::string partition, time, mem, account, qos;
+  int cpus_per_task = 0;                // 0: the study's threads per run
+  std::vector<std::string> sbatch_args;  // passed to sbatch as they are
+  int signal_s = 120;                   // SIGUSR1 this long before the time limit: checkpoint and requeue
+  int max_attempts = 3;                 // a run that failed this often is not submitted again
+};
+
 struct StudySpec {
   std::string path, text, name, description, out, baseline;
   std::vector<StudyConfig> configs;
   std::vector<std::uint64_t> seeds;
   long budget = 0, eval_every = 0, train_bin = 0;
+  std::string backend = "local";  // local | slurm
+  SlurmOptions slurm;
   int eval_episodes = 0, workers = 1, threads = 1;
   CollapseRule collapse;
   BootstrapOptions bootstrap;

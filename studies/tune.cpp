@@ -364,11 +364,11 @@ void plot_trials(const TuneSpec& spec, const std::vector<Trial>& trials) {
 
 }  // namespace
 
-int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& log) {
+int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& log, const std::string& study_bin) {
   const std::string out = spec.study.out;
   fs::create_directories(out);
-  const int lock = lock_directory(out);
-  if (lock < 0) throw std::runtime_error("another `study tune` is working in '" + out + "'");
+  const DirLock lock(lock_directory(out));
+  if (!lock.held()) throw std::runtime_error("another `study tune` is working in '" + out + "'");
   const std::string trials_path = out + "/trials.csv";
   const std::vector<Trial> cache = read_trials_csv(trials_path, spec.params);
   log << fmt::format("study tune {}: {} over {} parameters, {} evaluations x {} seeds of {} agent steps; {} in "
@@ -377,6 +377,7 @@ int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& l
                      spec.study.budget, cache.size(), out);
   RunOptions ro;
   ro.ppo_train = ppo_train;
+  ro.study_bin = study_bin;
   ro.report = false;
   ro.progress_every_s = 120;
 
@@ -468,7 +469,6 @@ int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& l
   log << fmt::format("tune: fresh seeds: best {:.1f} [{:.1f}, {:.1f}] vs base {:.1f} [{:.1f}, {:.1f}], P(best > base) "
                      "{:.2f}; wrote {}/best.yaml and tune.md\n",
                      bm.point, bm.lo, bm.hi, am.point, am.lo, am.hi, pi.point, out);
-  ::close(lock);
   return 0;
 }
 

@@ -84,6 +84,7 @@ std::vector<Trial> read_trials_csv(const std::string& path, const std::vector<Pa
 
 // The whole `study tune`: search, trials.csv, plots, re-evaluation of the best point and the base
 // config on fresh seeds, best.yaml. Returns 0 on success.
-int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& log);
+// study_bin: the `study` binary, for the Slurm backend's tasks.
+int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& log, const std::string& study_bin = "");
 
 }  // namespace kerb::studies

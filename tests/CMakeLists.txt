@@ -84,3 +84,11 @@ target_compile_definitions(kerb_mujoco_tests PRIVATE
   KERB_LOCOMOTION_BIN="$<TARGET_FILE:locomotion>")
 add_dependencies(kerb_mujoco_tests locomotion)
 gtest_discover_tests(kerb_mujoco_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The study harness's Slurm backend against a real one-node Slurm (scripts/slurm-local.sh start).
+add_executable(kerb_slurm_tests slurm/test_slurm.cpp)
+target_link_libraries(kerb_slurm_tests PRIVATE kerb_studies kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(kerb_slurm_tests PRIVATE KERB_PPO_TRAIN_BIN="$<TARGET_FILE:ppo-train>"
+  KERB_STUDY_BIN="$<TARGET_FILE:study>")
+add_dependencies(kerb_slurm_tests ppo-train study)
+gtest_discover_tests(kerb_slurm_tests PROPERTIES LABELS slurm RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)

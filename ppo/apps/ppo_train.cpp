@@ -5,6 +5,7 @@
 //   --print-config                              the resolved config, then exit
 //   --seed S --steps N --threads T --out DIR    --resume DIR continues a run bit for bit
 #include <chrono>
+#include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -90,6 +91,13 @@ int main(int argc, char** argv) {
                                     " or choose another --out");
     }
     Trainer trainer(cfg, dir, RunInfo{command});
+    // The first SIGINT, SIGTERM or SIGUSR1 pauses at the end of the update (checkpoint, exit 75);
+    // a second one acts as it normally would.
+    struct sigaction sa {};
+    sa.sa_handler = [](int) { request_pause(); };
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
     return trainer.run(!resume.empty(), stop_after);
   } catch (const std::exception& e) {
     std::cerr << "ppo-train: " << e.what() << "\n";

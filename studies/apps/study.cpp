@@ -3,6 +3,8 @@
 //   study status FILE                                runs done/running/failed per config, ETA
 //   study report FILE                                rebuild summary.md, CSVs and plots from disk
 //   study tune FILE                                  NLopt (or random) search; trials.csv, best.yaml
+//   study run FILE --backend slurm [--detach]        the same through a Slurm job array
+//   study task TASKS [INDEX]                         one Slurm array task (what sbatch runs)
 // FILE is a path, or a bare name looked up in studies/ (study run adam_betas).
 #include <iostream>
 
@@ -12,6 +14,7 @@
 #include "ppo/config.h"
 #include "studies/report.h"
 #include "studies/runner.h"
+#include "studies/slurm_backend.h"
 #include "studies/spec.h"
 #include "studies/tune.h"
 
@@ -20,8 +23,9 @@ using namespace kerb::studies;
 int main(int argc, char** argv) {
   CLI::App app{"study: PPO sweeps with collapse metrics and honest seed statistics"};
   app.require_subcommand(1);
-  std::string file, ppo_train;
-  bool dry_run = false, restart_changed = false, no_report = false;
+  std::string file, ppo_train, backend, tasks_file;
+  int task_index = -1;
+  bool dry_run = false, restart_changed = false, no_report = false, detach = false;
   double progress_every = 30;
   auto* run = app.add_subcommand("run", "run or continue every (config, seed) of a study");
   run->add_option("file", file, "study YAML (a path, or a name in studies/)")->required();
@@ -30,20 +34,35 @@ int main(int argc, char** argv) {
   run->add_option("--ppo-train", ppo_train, "the ppo-train binary (default: the one built beside study)");
   run->add_option("--progress-every", progress_every, "seconds between progress lines")->check(CLI::PositiveNumber);
   run->add_flag("--no-report", no_report, "do not rebuild the report at the end");
+  run->add_option("--backend", backend, "local | slurm (default: the study file's backend, else local)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  run->add_flag("--detach", detach, "slurm: submit the job array and return");
   auto* status = app.add_subcommand("status", "show a study's progress");
   status->add_option("file", file, "study YAML")->required();
+  status->add_option("--backend", backend, "local | slurm (default: the study file's)")->check(CLI::IsMember({"local", "slurm"}));
+  auto* task = app.add_subcommand("task", "run one array task of a study submitted to Slurm (sbatch runs this)");
+  task->add_option("tasks", tasks_file, "the submission's task list (OUT/slurm/*.tasks.json)")->required();
+  task->add_option("index", task_index, "the task's index (default: $SLURM_ARRAY_TASK_ID)");
   auto* report = app.add_subcommand("report", "rebuild a study's report from its run directories");
   report->add_option("file", file, "study YAML")->required();
   auto* tune = app.add_subcommand("tune", "tune hyperparameters with NLopt (or random search) over training runs");
   tune->add_option("file", file, "tuning YAML (a path, or a name in studies/)")->required();
   tune->add_option("--ppo-train", ppo_train, "the ppo-train binary (default: the one built beside study)");
+  tune->add_option("--backend", backend, "local | slurm (default: the tuning file's backend, else local)")
+      ->check(CLI::IsMember({"local", "slurm"}));
   CLI11_PARSE(app, argc, argv);
 
   std::cout.setf(std::ios::unitbuf);  // progress reaches a log file as it happens
   try {
-    if (tune->parsed())
-      return run_tune(load_tune(file), ppo_train.empty() ? default_ppo_train(argv[0]) : ppo_train, std::cout);
-    const StudySpec spec = load_study(file);
+    if (task->parsed()) return run_task(tasks_file, task_index, std::cout);
+    const std::string self = self_path(argv[0]);
+    if (tune->parsed()) {
+      TuneSpec t = load_tune(file);
+      if (!backend.empty()) t.study.backend = backend;
+      return run_tune(t, ppo_train.empty() ? default_ppo_train(argv[0]) : ppo_train, std::cout, self);
+    }
+    StudySpec spec = load_study(file);
+    if (!backend.empty()) spec.backend = backend;
     if (run->parsed()) {
       if (dry_run) {
         std::cout << fmt::format("study {} ({}): {} configs x {} seeds = {} runs of {} agent steps -> {}\n", spec.name,
@@ -61,6 +80,9 @@ int main(int argc, char** argv) {
       opt.restart_changed = restart_changed;
       opt.progress_every_s = progress_every;
       opt.report = !no_report;
+      opt.study_bin = self;
+      opt.detach = detach;
+      if (detach && spec.backend != "slurm") throw std::invalid_argument("--detach is for the slurm backend");
       return run_study(spec, opt, std::cout);
     }
     if (status->parsed()) {
