@@ -24,6 +24,7 @@
 #include "studies/runner.h"
 #include "studies/slurm.h"
 #include "studies/slurm_backend.h"
+#include "studies/tune.h"
 
 namespace fs = std::filesystem;
 using namespace kerb::studies;
@@ -292,5 +293,37 @@ TEST(Slurm, SigusrOneBeforeTheTimeLimitCheckpointsAndRequeues) {
   ASSERT_EQ(run_study(s, options(), log), 0) << log.str();
   EXPECT_NE(log.str().find("start adam-s1 (resume)"), std::string::npos) << log.str();
   expect_same_run(r, local_twin(dir, budget, 1) / "runs/adam-s1");
+  fs::remove_all(dir);
+}
+
+// study tune on Slurm: each point's seeds go out as one array and the search waits for it; the
+// trials are the local search's, and a rerun resumes from trials.csv without submitting anything.
+TEST(Slurm, TuneSendsEachPointAsAnArrayAndResumesFromTrials) {
+  REQUIRE_SLURM();
+  const fs::path dir = fresh_dir("tune");
+  auto text = [&](const std::string& backend) {
+    return "name: tiny_tune\nbase: {env: pendulum, num_envs: 2, rollout_steps: 256, epochs: 1, minibatches: 2, "
+           "beta1: 0.9}\nsearch:\n  lr: {min: 1e-4, max: 1e-2, scale: log}\nalgorithm: LN_SBPLX\nmax_evals: 3\n"
+           "seeds: [1, 2]\nfresh_seeds: [9]\nbudget: 2048\neval: {every: 1024, episodes: 1}\nworkers: 2\nthreads: 1\n"
+           "collapse: {threshold: -1300, floor: -1500}\nbootstrap: {reps: 200}\nbackend: " +
+           backend + "\nout: " + (dir / backend).string() + "\n";
+  };
+  for (const char* b : {"slurm", "local"}) {
+    kerb::env::write_file_atomic((dir / (std::string(b) + ".yaml")).string(), text(b));
+    std::ostringstream log;
+    ASSERT_EQ(run_tune(load_tune((dir / (std::string(b) + ".yaml")).string()), KERB_PPO_TRAIN_BIN, log, KERB_STUDY_BIN), 0)
+        << log.str();
+  }
+  EXPECT_EQ(kerb::env::read_file((dir / "slurm/trials.csv").string()), kerb::env::read_file((dir / "local/trials.csv").string()));
+  EXPECT_TRUE(fs::exists(dir / "slurm/trials/trial-000/slurm"));
+  const auto lists = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "slurm")) n += e.path().string().ends_with(".tasks.json");
+    return n;
+  };
+  const std::size_t before = lists();
+  std::ostringstream log;
+  ASSERT_EQ(run_tune(load_tune((dir / "slurm.yaml").string()), KERB_PPO_TRAIN_BIN, log, KERB_STUDY_BIN), 0) << log.str();
+  EXPECT_EQ(lists(), before) << log.str();
   fs::remove_all(dir);
 }
