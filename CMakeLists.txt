@@ -14,6 +14,14 @@ option(KERB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" 
 option(KERB_NATIVE "Optimise for this machine (-march=native)" ON)
 option(KERB_BUILD_TESTS "Build the test suite" ON)
 option(KERB_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
+# The Python module needs pybind11 and Python's headers; an ASan build cannot be loaded by an
+# uninstrumented interpreter, so it builds none.
+if(KERB_SANITIZE)
+  set(KERB_PYTHON_DEFAULT OFF)
+else()
+  set(KERB_PYTHON_DEFAULT ON)
+endif()
+option(KERB_PYTHON "Build the Python module kerb (python/)" ${KERB_PYTHON_DEFAULT})
 
 include(cmake/KerbWarnings.cmake)
 include(cmake/KerbDependencies.cmake)
@@ -26,4 +34,7 @@ add_subdirectory(studies)
 if(KERB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(KERB_PYTHON)
+  add_subdirectory(python)
 endif()

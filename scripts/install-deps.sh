@@ -9,6 +9,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libgif-dev
   # libmujoco-dev's CMake target names libqhull_r's include folder, which libqhull-dev provides.
   libmujoco-dev libqhull-dev libosmesa6-dev
+  # the Python module (python/) and its tests
+  pybind11-dev python3-dev python3-numpy python3-pytest
   # the Slurm backend's tests run against a one-node Slurm (scripts/slurm-local.sh)
   slurmctld slurmd slurm-client munge
 )
