@@ -7,6 +7,7 @@ add_library(kerb_env
   core/numpy_rng.cpp
   core/ziggurat_tables.cpp
   core/file_io.cpp
+  core/data_dir.cpp
   core/vector_env.cpp
   core/video.cpp
   core/gif_palette.cpp
@@ -25,13 +26,15 @@ add_library(kerb_env
   mujoco/locomotion_env.cpp
   mujoco/offscreen.cpp
 )
-target_include_directories(kerb_env PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(kerb_env PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${KERB_GENERATED_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_env
   PUBLIC box2d::box2d opencv_core Threads::Threads OpenMP::OpenMP_CXX mujoco::mujoco
   PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json OSMesa::OSMesa)
-# Where the MuJoCo model files live: the source tree, so build-tree binaries find them. A user can
-# point elsewhere with KERB_MODEL_DIR.
-target_compile_definitions(kerb_env PRIVATE KERB_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/mujoco/models")
+# Where the data files live (env/core/data_dir.h): the source tree, for build-tree binaries, and the
+# install prefix's share/kerb, for installed ones.
+target_compile_definitions(kerb_env PRIVATE KERB_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"
+  KERB_INSTALL_DATA_ROOT="${CMAKE_INSTALL_FULL_DATADIR}/kerb")
 # numpy does not fuse multiply-add; neither may we, or tracks and reset noise stop matching Gymnasium's.
 set_source_files_properties(core/numpy_rng.cpp carracing/track.cpp mujoco/locomotion.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -1,6 +1,7 @@
 # kerb_nn: layers and networks on Eigen with hand-written backward passes.
 add_library(kerb_nn nn/layers.cpp nn/sequential.cpp nn/weights.cpp)
-target_include_directories(kerb_nn PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(kerb_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_nn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX kerb_optim PRIVATE kerb_flags)
 
 add_executable(nn-bench nn/tools/nn_bench.cpp)
@@ -9,8 +10,8 @@ target_link_libraries(nn-bench PRIVATE kerb_nn kerb_optim kerb_flags CLI11::CLI1
 # kerb_ppo: the actor-critic, PPO's loss and GAE, the trainer and evaluation.
 add_library(kerb_ppo config.cpp provenance.cpp csv_table.cpp actor_critic.cpp obs_normalizer.cpp gae.cpp loss.cpp evaluate.cpp
   trainer.cpp plot.cpp plasticity.cpp)
-target_include_directories(kerb_ppo PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(kerb_ppo PRIVATE KERB_RECIPE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/recipes")
+target_include_directories(kerb_ppo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env PRIVATE kerb_flags yaml-cpp fmt::fmt
   opencv_imgproc opencv_imgcodecs)
 # The commit the binaries are built from, refreshed at every build (ppo/provenance.h).

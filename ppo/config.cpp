@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "env/core/data_dir.h"
 #include "env/mujoco/locomotion.h"
 
 namespace kerb::ppo {
@@ -231,8 +232,7 @@ std::vector<std::string> recipe_names() { return {"cleanrl", "dohare"}; }
 std::string recipe_path(const std::string& name) {
   if (!listed(recipe_names(), name))
     throw std::invalid_argument("unknown recipe '" + name + "'; the recipes are cleanrl, dohare");
-  const char* dir = std::getenv("KERB_RECIPE_DIR");
-  return std::string(dir && *dir ? dir : KERB_RECIPE_DIR) + "/" + name + ".yaml";
+  return env::data_dir(env::DataKind::kRecipes) + "/" + name + ".yaml";
 }
 
 std::string resolve_config_path(const std::string& arg) {

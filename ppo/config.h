@@ -96,7 +96,7 @@ std::string to_yaml(const PpoConfig& cfg);
 // Defaults per task: pendulum and the MuJoCo tasks get MLP recipes.
 PpoConfig defaults_for(const std::string& env, bool continuous = true);
 
-// Named recipes: YAML files in ppo/recipes/ (cleanrl, dohare), or $KERB_RECIPE_DIR.
+// Named recipes: YAML files in ppo/recipes/ (cleanrl, dohare), found as env/core/data_dir.h says.
 std::vector<std::string> recipe_names();
 // The file of a recipe; throws naming the known recipes for an unknown one.
 std::string recipe_path(const std::string& name);

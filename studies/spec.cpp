@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "env/core/data_dir.h"
 #include "env/core/file_io.h"
 
 namespace fs = std::filesystem;
@@ -178,7 +179,7 @@ std::string resolve_study_path(const std::string& arg) {
   if (fs::is_regular_file(arg)) return arg;
   std::vector<std::string> tried{arg};
   if (arg.find('/') == std::string::npos) {
-    for (const std::string& root : {std::string("studies"), std::string(KERB_SOURCE_DIR) + "/studies"})
+    for (const std::string& root : {std::string("studies"), env::data_dir(env::DataKind::kStudies)})
       for (const char* suffix : {"", ".yaml", ".yml"}) {
         const std::string p = root + "/" + arg + suffix;
         if (fs::is_regular_file(p)) return p;

@@ -92,3 +92,7 @@ target_compile_definitions(kerb_slurm_tests PRIVATE KERB_PPO_TRAIN_BIN="$<TARGET
   KERB_STUDY_BIN="$<TARGET_FILE:study>")
 add_dependencies(kerb_slurm_tests ppo-train study)
 gtest_discover_tests(kerb_slurm_tests PROPERTIES LABELS slurm RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+
+# cmake --install into a temporary prefix, then tests/consumer built with find_package(Kerb).
+add_test(NAME install.consumer COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-install.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install.consumer PROPERTIES LABELS install)

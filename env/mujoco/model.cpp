@@ -6,6 +6,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "env/core/data_dir.h"
+
 namespace kerb::env {
 
 namespace {
@@ -22,10 +24,7 @@ void install_handlers() {
 
 }  // namespace
 
-std::string model_dir() {
-  if (const char* dir = std::getenv("KERB_MODEL_DIR"); dir && *dir) return dir;
-  return KERB_MODEL_DIR;
-}
+std::string model_dir() { return data_dir(DataKind::kModels); }
 
 MujocoModel::MujocoModel(const std::string& path) : path_(path) {
   install_handlers();

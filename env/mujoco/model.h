@@ -8,7 +8,7 @@
 
 namespace kerb::env {
 
-// The folder holding Kerb's model files: $KERB_MODEL_DIR if set, else the one this build was made from.
+// The folder holding Kerb's model files (env/core/data_dir.h: $KERB_MODEL_DIR, the source tree, share/kerb/models).
 std::string model_dir();
 
 class MujocoModel {
