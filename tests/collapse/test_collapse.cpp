@@ -27,6 +27,7 @@
 //      no_truncation_bootstrap at gamma 0.99, beta1 0.99 / beta2 0.5 with the linear schedule.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -201,4 +202,34 @@ TEST(Golden, AdamPpoSeed1ReproducesTheStoredCurve) {
         << "golden made by " << stored_build << ", this build is " << build << "\n" << o.what;
   }
   fs::remove_all(o.dir);
+}
+
+// The mechanism Dohare et al. name, on the runs themselves: after PPO's non-stationary gradients,
+// default Adam (0.9, 0.999) takes steps larger than its learning rate (the quick study measured a
+// mean max |step|/lr of 2.25 over 1M steps, results/adam_betas_quick/), while with beta1 = beta2 no
+// coordinate can ever move more than lr (|m_hat| <= sqrt(v_hat), shared/spec/policy-collapse.md
+// §1.2). 100K steps at the quick study's constant lr 1e-3 separate the two on every update logged.
+TEST(Mechanism, DefaultAdamStepsOutgrowTheLearningRateWhereEqualBetasCannot) {
+  auto max_step = [](const Sets& sets, std::vector<double>* changes = nullptr) {
+    const std::string dir = (fs::temp_directory_path() / "kerb_collapse_mechanism").string();
+    fs::remove_all(dir);
+    ppo::PpoConfig cfg = config(sets, 1);
+    cfg.total_steps = 100'000;
+    cfg.lr_schedule = "constant";
+    cfg.optimizer = "adam_ppo";
+    EXPECT_EQ(ppo::Trainer(cfg, dir, ppo::RunInfo{command(sets, 1)}).run(false), 0);
+    const auto t = ppo::read_csv_table(dir + "/updates.csv");
+    const auto steps = t.col("max_step_over_lr");
+    if (changes) *changes = t.col("weight_change");
+    fs::remove_all(dir);
+    return *std::max_element(steps.begin(), steps.end());
+  };
+  std::vector<double> change_default, change_equal;
+  const double standard = max_step({{"beta1", "0.9"}, {"beta2", "0.999"}}, &change_default);
+  const double equal = max_step({{"beta1", "0.99"}, {"beta2", "0.99"}}, &change_equal);
+  EXPECT_GT(standard, 1.5) << "default Adam's largest step stayed within 1.5 lr: the bias corrections or the "
+                              "betas no longer reach the optimizer";
+  EXPECT_LE(equal, 1.0 + 1e-6) << "beta1 = beta2 took a step larger than lr, which its update rule cannot";
+  ASSERT_FALSE(change_default.empty());
+  EXPECT_GT(*std::max_element(change_default.begin(), change_default.end()), 0.0);  // the diagnostic is logged
 }
