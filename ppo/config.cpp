@@ -1,6 +1,9 @@
 #include "ppo/config.h"
 
 #include <algorithm>
+#include <charconv>
+#include <limits>
+#include <type_traits>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -9,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "env/core/data_dir.h"
@@ -44,18 +48,41 @@ double parse_double(const std::string& k, const std::string& v) {
     bad(k, v, "a number");
   }
 }
-long parse_long(const std::string& k, const std::string& v) {
+// An integer key's value: a plain integer (exact), or a whole number in scientific notation (2e6);
+// `_` separators allowed. A value outside T's range is an error naming the key and the range,
+// never a silent wrap or clamp.
+template <class T>
+T parse_int(const std::string& k, const std::string& v) {
+  std::string t = v;
+  t.erase(std::remove(t.begin(), t.end(), '_'), t.end());
+  using Wide = std::conditional_t<std::is_signed_v<T>, long long, unsigned long long>;
+  const auto range = [&] {
+    return fmt::format("'{}' is outside what the key can hold, [{}, {}]", v, std::numeric_limits<T>::min(),
+                       std::numeric_limits<T>::max());
+  };
+  Wide w = 0;
+  const char* end = t.data() + t.size();
+  const auto [ptr, ec] = std::from_chars(t.data(), end, w);
+  if (!t.empty() && ptr == end && ec == std::errc()) {
+    if (w < static_cast<Wide>(std::numeric_limits<T>::min()) || w > static_cast<Wide>(std::numeric_limits<T>::max()))
+      throw std::invalid_argument("config key '" + k + "': " + range());
+    return static_cast<T>(w);
+  }
+  if (ec == std::errc::result_out_of_range && ptr == end) throw std::invalid_argument("config key '" + k + "': " + range());
+  double d = 0;
   try {
     std::size_t used = 0;
-    std::string t = v;
-    t.erase(std::remove(t.begin(), t.end(), '_'), t.end());
-    const double d = std::stod(t, &used);  // accepts 2e6
-    if (used != t.size() || d != std::floor(d)) throw std::invalid_argument("");
-    return static_cast<long>(d);
+    d = std::stod(t, &used);  // 2e6
+    if (used != t.size()) throw std::invalid_argument("");
   } catch (const std::exception&) {
     bad(k, v, "an integer");
   }
+  if (!std::isfinite(d) || d != std::floor(d)) bad(k, v, "an integer");
+  if (d < static_cast<double>(std::numeric_limits<T>::min()) || d >= std::ldexp(1.0, std::numeric_limits<T>::digits))
+    throw std::invalid_argument("config key '" + k + "': " + range());
+  return static_cast<T>(d);
 }
+long parse_long(const std::string& k, const std::string& v) { return parse_int<long>(k, v); }
 bool parse_bool(const std::string& k, const std::string& v) {
   if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
   if (v == "false" || v == "0" || v == "no" || v == "off") return false;
@@ -72,7 +99,7 @@ std::string fmt_double(double d) {
   {{#name, "float", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_double(#name, v); }, \
    [](const PpoConfig& c) { return fmt_double(c.name); }}
 #define KERB_I(name, doc) \
-  {{#name, "int", doc}, [](PpoConfig& c, const std::string& v) { c.name = static_cast<decltype(c.name)>(parse_long(#name, v)); }, \
+  {{#name, "int", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_int<decltype(c.name)>(#name, v); }, \
    [](const PpoConfig& c) { return std::to_string(c.name); }}
 #define KERB_B(name, doc) \
   {{#name, "bool", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_bool(#name, v); }, \
@@ -127,7 +154,7 @@ const std::vector<Binding>& bindings() {
          std::string cell;
          while (std::getline(ss, cell, ',')) {
            cell.erase(std::remove_if(cell.begin(), cell.end(), [](char ch) { return ch == ' ' || ch == '[' || ch == ']'; }), cell.end());
-           if (!cell.empty()) c.mlp_hidden.push_back(static_cast<int>(parse_long("mlp_hidden", cell)));
+           if (!cell.empty()) c.mlp_hidden.push_back(parse_int<int>("mlp_hidden", cell));
          }
        },
        [](const PpoConfig& c) {
@@ -256,12 +283,12 @@ void validate(const PpoConfig& c) {
   };
   need(c.env == "carracing" || c.env == "pendulum" || is_locomotion(c.env), "env",
        "must be carracing, pendulum, hopper, walker2d, halfcheetah or ant, got '" + c.env + "'");
-  need(c.total_steps > 0, "total_steps", "must be > 0");
+  need(c.total_steps > 0 && c.total_steps <= 1'000'000'000'000, "total_steps", "must be in [1, 1e12]");
   need(c.num_envs >= 1 && c.num_envs <= 1024, "num_envs", "must be in [1, 1024]");
   need(c.threads >= 1 && c.threads <= 64, "threads", "must be in [1, 64]");
-  need(c.frame_skip >= 1, "frame_skip", "must be >= 1");
+  need(c.frame_skip >= 1 && c.frame_skip <= 1000, "frame_skip", "must be in [1, 1000]");
   need(c.frame_stack >= 1 && c.frame_stack <= 16, "frame_stack", "must be in [1, 16]");
-  need(c.zoom_frames >= 0, "zoom_frames", "must be >= 0");
+  need(c.zoom_frames >= 0 && c.zoom_frames <= 100'000, "zoom_frames", "must be in [0, 100000]");
   need(c.no_progress_steps >= 0, "no_progress_steps", "must be >= 0 (0 off)");
   need(c.floor_friction > 0 && c.floor_friction <= 100, "floor_friction", "must be in (0, 100]");
   need(c.friction_change_every >= 0, "friction_change_every", "must be >= 0 (0 off)");
@@ -269,8 +296,10 @@ void validate(const PpoConfig& c) {
        "and friction_high must satisfy 0 < friction_low <= friction_high <= 100");
   need((c.floor_friction == 1.0 && c.friction_change_every == 0) || is_locomotion(c.env), "floor_friction",
        "and friction_change_every are for the MuJoCo tasks, not " + c.env);
-  need(c.rollout_steps >= 1, "rollout_steps", "must be >= 1");
-  need(c.epochs >= 1, "epochs", "must be >= 1");
+  need(c.rollout_steps >= 1 && c.rollout_steps <= 1'000'000, "rollout_steps", "must be in [1, 1e6]");
+  need(c.epochs >= 1 && c.epochs <= 10'000, "epochs", "must be in [1, 10000]");
+  need(static_cast<long>(c.num_envs) * c.rollout_steps <= 100'000'000, "rollout_steps",
+       "times num_envs must be at most 1e8 (one rollout is held in memory)");
   need(c.minibatches >= 1 && c.minibatches <= c.num_envs * c.rollout_steps, "minibatches",
        "must be in [1, num_envs * rollout_steps]");
   need(c.gamma > 0 && c.gamma <= 1, "gamma", "must be in (0, 1]");
@@ -291,7 +320,9 @@ void validate(const PpoConfig& c) {
   need(c.obs_clip > 0, "obs_clip", "must be > 0");
   need(!c.norm_obs || c.env != "carracing", "norm_obs", "is for float observations; carracing's are pixels");
   need(c.cnn_width > 0 && c.cnn_width <= 4, "cnn_width", "must be in (0, 4]");
-  need(c.hidden >= 1, "hidden", "must be >= 1");
+  need(c.hidden >= 1 && c.hidden <= 65'536, "hidden", "must be in [1, 65536]");
+  for (int h : c.mlp_hidden) need(h >= 1 && h <= 65'536, "mlp_hidden", "sizes must be in [1, 65536]");
+  need(!c.mlp_hidden.empty() || c.trunk != "mlp", "mlp_hidden", "needs at least one hidden size for an mlp trunk");
   need(c.optimizer == "adam" || c.optimizer == "adam_ppo" || c.optimizer == "nonstationary_adam", "optimizer",
        "must be adam, adam_ppo or nonstationary_adam");
   need(c.lr > 0 && c.lr < 1, "lr", "must be in (0, 1)");
@@ -300,9 +331,10 @@ void validate(const PpoConfig& c) {
   need(c.beta1 < 1, "beta1", "must be < 1 (negative: the preset's)");
   need(c.beta2 < 1, "beta2", "must be < 1 (negative: the preset's)");
   need(c.weight_decay >= 0, "weight_decay", "must be >= 0");
-  need(c.eval_every >= 0, "eval_every", "must be >= 0");
-  need(c.eval_episodes >= 1, "eval_episodes", "must be >= 1");
-  need(c.checkpoint_every >= 0, "checkpoint_every", "must be >= 0");
+  need(c.eval_every >= 0 && c.eval_every <= 1'000'000'000'000, "eval_every", "must be in [0, 1e12]");
+  need(c.eval_episodes >= 1 && c.eval_episodes <= 100'000, "eval_episodes", "must be in [1, 100000]");
+  need(c.checkpoint_every >= 0 && c.checkpoint_every <= 1'000'000'000'000, "checkpoint_every", "must be in [0, 1e12]");
+  need(c.friction_change_every <= 1'000'000'000'000, "friction_change_every", "must be at most 1e12");
   need(c.fault == "none" || c.fault == "flip_advantage" || c.fault == "no_truncation_bootstrap", "fault",
        "must be none, flip_advantage or no_truncation_bootstrap");
   need(c.env != "pendulum" || c.trunk == "mlp", "trunk", "must be mlp for pendulum (its observations are 3 numbers)");

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <functional>
 
-#include <Eigen/Eigenvalues>
+#include "ppo/nn/eigen_solvers.h"
 
 namespace kerb::ppo {
 

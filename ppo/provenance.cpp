@@ -1,6 +1,6 @@
 #include "ppo/provenance.h"
 
-#include <Eigen/Core>
+#include "ppo/nn/eigen.h"
 #include <box2d/b2_common.h>
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>

@@ -19,7 +19,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include <Eigen/Core>
+#include "ppo/nn/eigen.h"
 #include <omp.h>
 #include <fmt/format.h>
 

@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
   bool continuous = false, discrete = false, print_config = false;
   std::string env_name, config_file, out, resume;
   std::vector<std::string> sets;
-  std::int64_t seed = -1, steps = -1;
-  int threads = -1;
+  // Numbers from the command line go through the config registry, so they meet the same type and
+  // range checks as YAML and --set (no silent clamp of --steps 1e20).
+  std::string seed, steps, threads, stop_after_text;
   app.add_flag("--continuous", continuous, "CarRacing with continuous actions (the default)");
   app.add_flag("--discrete", discrete, "CarRacing with the 5 discrete actions");
   app.add_option("--env", env_name, "carracing (default) or pendulum");
@@ -37,20 +38,33 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads for envs and networks");
   app.add_option("--out", out, "run directory (default runs/<env>-<mode>-seed<S>-<time>)");
   app.add_option("--resume", resume, "continue the run in this directory from its checkpoint");
-  long stop_after = 0;
-  app.add_option("--stop-after", stop_after, "checkpoint and exit after this many agent steps (resume later)");
+  app.add_option("--stop-after", stop_after_text, "checkpoint and exit after this many agent steps (resume later)");
   CLI11_PARSE(app, argc, argv);
 
   std::string command;
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
   try {
     if (continuous && discrete) throw std::invalid_argument("--continuous and --discrete exclude each other");
+    long stop_after = 0;
+    if (!stop_after_text.empty()) {
+      PpoConfig probe;
+      try {
+        set_key(probe, "total_steps", stop_after_text);  // the same integer rules
+      } catch (const std::invalid_argument&) {
+        throw std::invalid_argument("--stop-after needs a whole number of agent steps in [1, 1e12], got '" +
+                                    stop_after_text + "'");
+      }
+      stop_after = probe.total_steps;
+      if (stop_after < 1 || stop_after > 1'000'000'000'000)
+        throw std::invalid_argument("--stop-after needs a whole number of agent steps in [1, 1e12], got '" +
+                                    stop_after_text + "'");
+    }
     PpoConfig cfg;
     if (!resume.empty()) {
-      if (!config_file.empty() || !sets.empty() || seed >= 0 || steps >= 0 || discrete)
+      if (!config_file.empty() || !sets.empty() || !seed.empty() || !steps.empty() || discrete)
         throw std::invalid_argument("--resume takes the run's own config.yaml; drop --config/--set/--seed/--steps");
       cfg = load_run_config(resume);
-      if (threads > 0) throw std::invalid_argument("--resume keeps the run's threads (results depend on them)");
+      if (!threads.empty()) throw std::invalid_argument("--resume keeps the run's threads (results depend on them)");
     } else {
       std::string env = env_name.empty() ? "carracing" : env_name;
       cfg = defaults_for(env, !discrete);
@@ -63,9 +77,9 @@ int main(int argc, char** argv) {
       }
       if (!env_name.empty()) cfg.env = env_name;
       if (discrete) cfg.continuous = false;
-      if (seed >= 0) cfg.seed = static_cast<std::uint64_t>(seed);
-      if (steps > 0) cfg.total_steps = steps;
-      if (threads > 0) cfg.threads = threads;
+      if (!seed.empty()) set_key(cfg, "seed", seed);
+      if (!steps.empty()) set_key(cfg, "total_steps", steps);
+      if (!threads.empty()) set_key(cfg, "threads", threads);
       for (const auto& kv : sets) {
         const auto eq = kv.find('=');
         if (eq == std::string::npos) throw std::invalid_argument("--set needs key=value, got '" + kv + "'");

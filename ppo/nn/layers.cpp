@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/QR>
+#include "ppo/nn/eigen_solvers.h"
 #include <omp.h>
 
 namespace kerb::nn {

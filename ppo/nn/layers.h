@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include "ppo/nn/eigen.h"
 
 namespace kerb::nn {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <Eigen/Core>
+#include "ppo/nn/eigen.h"
 #include <omp.h>
 #include <fmt/format.h>
 

@@ -67,6 +67,26 @@ TEST(Config, LongsAcceptScientificAndUnderscores) {
   EXPECT_THROW(set_key(c, "total_steps", "1.5"), std::invalid_argument);
 }
 
+// A number a key's type cannot hold is an error naming the key and the range, not a wrap or a clamp
+// (--steps 1e20 used to become 0 updates and "done").
+TEST(Config, IntegersOutsideTheirTypeAreErrorsNamingKeyAndRange) {
+  PpoConfig c;
+  EXPECT_NE(error_of([&] { set_key(c, "total_steps", "100000000000000000000"); })
+                .find("'total_steps': '100000000000000000000' is outside what the key can hold, [-9223372036854775808, "
+                      "9223372036854775807]"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { set_key(c, "total_steps", "1e20"); }).find("outside what the key can hold"), std::string::npos);
+  EXPECT_NE(error_of([&] { set_key(c, "epochs", "5e9"); }).find("'epochs': '5e9' is outside what the key can hold, [-2147483648, 2147483647]"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { set_key(c, "seed", "-1"); }).find("[0, 18446744073709551615]"), std::string::npos);
+  set_key(c, "seed", "18446744073709551615");  // exact, where a double would round
+  EXPECT_EQ(c.seed, 18446744073709551615ull);
+  EXPECT_NE(error_of([&] { set_key(c, "epochs", "nan"); }).find("is not an integer"), std::string::npos);
+  c = PpoConfig{};
+  c.total_steps = 1'000'000'000'001;
+  EXPECT_NE(error_of([&] { validate(c); }).find("'total_steps' must be in [1, 1e12]"), std::string::npos);
+}
+
 TEST(Config, RecipesAreFilesOfKnownKeys) {
   for (const auto& name : recipe_names()) {
     PpoConfig c = defaults_for("ant");
