@@ -4,7 +4,7 @@
 #include <cmath>
 #include <functional>
 
-#include "ppo/nn/eigen_solvers.h"
+#include "ppo/nn/eigen.h"
 
 namespace kerb::ppo {
 

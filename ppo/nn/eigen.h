@@ -7,8 +7,9 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-#include <immintrin.h>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>  // feature ranks (ppo/plasticity.h)
+#include <Eigen/QR>           // orthogonal init
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
