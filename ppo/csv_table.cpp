@@ -1,5 +1,7 @@
 #include "ppo/csv_table.h"
 
+#include "env/core/file_io.h"
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -22,8 +24,7 @@ std::vector<double> CsvTable::col(const std::string& name) const {
 }
 
 CsvTable read_csv_table(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read '" + path + "'");
+  std::istringstream f(env::read_file_or_gz(path));
   CsvTable t;
   std::string line;
   if (!std::getline(f, line)) return t;

@@ -14,6 +14,6 @@ struct CsvTable {
   std::vector<double> col(const std::string& name) const;  // throws naming the column
 };
 
-CsvTable read_csv_table(const std::string& path);  // a missing file is an error naming it
+CsvTable read_csv_table(const std::string& path);  // or PATH.gz; a missing file is an error naming it
 
 }  // namespace kerb::ppo

@@ -3,7 +3,8 @@
 find_package(Python3 COMPONENTS Interpreter Development REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_kerb MODULE src/module.cpp src/carracing.cpp src/locomotion.cpp src/envs.cpp src/vector.cpp)
+# NO_EXTRAS: no link-time optimisation (a serial LTO pass of minutes on 2 cores, for glue code).
+pybind11_add_module(_kerb MODULE NO_EXTRAS src/module.cpp src/carracing.cpp src/locomotion.cpp src/envs.cpp src/vector.cpp)
 target_link_libraries(_kerb PRIVATE kerb_env)
 set_target_properties(kerb_env PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into a shared module
 target_include_directories(_kerb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -53,6 +53,9 @@ ppo::Series mean_trace(const std::string& label, const std::vector<const RunCurv
   return s;
 }
 
+// A run's log, kept as it is or gzipped (FILE.gz) once the run finished.
+bool logged(const std::string& path) { return fs::exists(path) || fs::exists(path + ".gz"); }
+
 // The run's training returns and diagnostics per bin, and the collapse rule on the binned returns.
 void bin_run(const std::string& dir, const CollapseRule& rule, long width, long budget, RunCurve& rc) {
   const int bins = bin_count(budget, width);
@@ -65,7 +68,7 @@ void bin_run(const std::string& dir, const CollapseRule& rule, long width, long 
   }
   if (!y.empty()) rc.train_metrics = curve_metrics(x, y, rule);
   rc.diag_binned.assign(plasticity_diagnostics().size(), std::vector<double>(bins, std::nan("")));
-  if (!fs::exists(dir + "/updates.csv")) return;
+  if (!logged(dir + "/updates.csv")) return;
   const auto up = ppo::read_csv_table(dir + "/updates.csv");
   for (std::size_t k = 0; k < plasticity_diagnostics().size(); ++k) {
     const auto& d = plasticity_diagnostics()[k];
@@ -226,7 +229,7 @@ RunCurve load_run_curve(const std::string& dir, const CollapseRule& rule, long t
   rc.values = ev.col("mean");
   if (rc.values.empty()) throw std::runtime_error(dir + "/eval.csv has no evaluations yet");
   rc.metrics = curve_metrics(rc.steps, rc.values, rule);
-  if (fs::exists(dir + "/updates.csv")) {
+  if (logged(dir + "/updates.csv")) {
     const auto up = ppo::read_csv_table(dir + "/updates.csv");
     rc.update_steps = up.col("step");
     rc.max_step_over_lr = up.col("max_step_over_lr");

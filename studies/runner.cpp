@@ -41,10 +41,10 @@ using Clock = std::chrono::steady_clock;
 
 std::pair<long, double> last_update(const std::string& dir) {
   std::error_code ec;
-  if (!fs::exists(dir + "/updates.csv", ec)) return {0, 0};
+  if (!fs::exists(dir + "/updates.csv", ec) && !fs::exists(dir + "/updates.csv.gz", ec)) return {0, 0};
   std::string text;
   try {
-    text = env::read_file(dir + "/updates.csv");
+    text = env::read_file_or_gz(dir + "/updates.csv");
   } catch (const std::exception&) {
     return {0, 0};
   }

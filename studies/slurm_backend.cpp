@@ -369,7 +369,8 @@ int run_task(const std::string& tasks_file, int index, std::ostream& log) {
   // SIGUSR1 (the time limit is near) goes to the batch shell, this process: pass it on. SIGTERM
   // (scancel, requeue, preemption) reaches every process of the task, ppo-train included, so it is
   // only noted here.
-  g_child = 0, g_signal = 0;
+  g_child = 0;
+  g_signal = 0;
   struct sigaction sa {};
   sa.sa_handler = [](int sig) {
     g_signal = sig;

@@ -1,9 +1,12 @@
 #include "env/core/file_io.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include <zlib.h>
 
 namespace kerb::env {
 
@@ -43,6 +46,22 @@ std::vector<std::string> split_csv_line(const std::string& line) {
     while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
     out.push_back(cell);
   }
+  return out;
+}
+
+
+std::string read_file_or_gz(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) || !std::filesystem::exists(path + ".gz", ec)) return read_file(path);
+  gzFile f = gzopen((path + ".gz").c_str(), "rb");
+  if (!f) throw std::runtime_error("cannot read '" + path + ".gz'");
+  std::string out;
+  char buf[1 << 16];
+  int n = 0;
+  while ((n = gzread(f, buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
+  const bool failed = n < 0;
+  gzclose(f);
+  if (failed) throw std::runtime_error("'" + path + ".gz' is not a complete gzip file");
   return out;
 }
 

@@ -8,6 +8,9 @@ namespace kerb::env {
 
 void write_file_atomic(const std::string& path, const std::string& content);
 std::string read_file(const std::string& path);
+// The file's text, or, when it is missing and FILE.gz exists, that file's decompressed text (a
+// finished long run's logs are kept gzipped). Throws std::runtime_error naming both paths.
+std::string read_file_or_gz(const std::string& path);
 
 // One line of a CSV file, split at commas, each cell stripped of spaces and a trailing \r.
 std::vector<std::string> split_csv_line(const std::string& line);

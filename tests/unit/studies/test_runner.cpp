@@ -9,6 +9,7 @@
 #include <fcntl.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -176,5 +177,14 @@ TEST(StudyReport, BinnedTrainingCurvesDiagnosticsAndPairwiseComparisons) {
   for (const char* f : {"train_curves.png", "train_curves.csv", "diagnostics.csv", "diag_dead_frac.png",
                         "diag_approx_rank.png", "diag_weight_change.png"})
     EXPECT_TRUE(fs::exists(s.out + "/" + f)) << f;
+  // A finished run's logs may be kept gzipped: the report reads FILE.gz where FILE is gone.
+  const std::string run0 = s.out + "/runs/" + r0.id;
+  ASSERT_EQ(std::system(("gzip -f " + run0 + "/episodes.csv " + run0 + "/updates.csv").c_str()), 0);
+  ASSERT_FALSE(fs::exists(run0 + "/episodes.csv"));
+  const StudyReport again = build_report(s);
+  ASSERT_EQ(again.runs.size(), 4u);
+  EXPECT_EQ(again.runs[0].train_binned, r0.train_binned);
+  EXPECT_EQ(again.runs[0].diag_binned, r0.diag_binned);
+  EXPECT_EQ(again.runs[0].max_step_over_lr, r0.max_step_over_lr);
   fs::remove_all(dir);
 }
