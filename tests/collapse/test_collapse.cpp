@@ -229,7 +229,9 @@ TEST(Mechanism, DefaultAdamStepsOutgrowTheLearningRateWhereEqualBetasCannot) {
   const double equal = max_step({{"beta1", "0.99"}, {"beta2", "0.99"}}, &change_equal);
   EXPECT_GT(standard, 1.5) << "default Adam's largest step stayed within 1.5 lr: the bias corrections or the "
                               "betas no longer reach the optimizer";
-  EXPECT_LE(equal, 1.0 + 1e-6) << "beta1 = beta2 took a step larger than lr, which its update rule cannot";
+  // The change is measured on the float32 parameters it moved, so it carries their rounding: one ulp
+  // of a weight near 1 is 1.2e-4 of lr 1e-3 (Dohare's lr 1e-4 on Ant reads 1.00017 on its first update).
+  EXPECT_LE(equal, 1.0 + 1e-3) << "beta1 = beta2 took a step larger than lr, which its update rule cannot";
   ASSERT_FALSE(change_default.empty());
   EXPECT_GT(*std::max_element(change_default.begin(), change_default.end()), 0.0);  // the diagnostic is logged
 }
