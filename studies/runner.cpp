@@ -39,6 +39,8 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
+// Only the last row is parsed (the progress lines poll every run's log): its columns 2 and 3 are
+// step and time_s in every updates.csv Kerb has written.
 std::pair<long, double> last_update(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(dir + "/updates.csv", ec) && !fs::exists(dir + "/updates.csv.gz", ec)) return {0, 0};

@@ -373,10 +373,17 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
     if (!names.count(s.baseline)) fail(path, root["baseline"], "'baseline' names no config: '" + s.baseline + "'");
   }
 
-  for (const auto& c : s.configs)
-    for (const auto seed : s.seeds) s.runs.push_back({c.name + "-s" + std::to_string(seed), c.name, seed, resolve_run_config(s, c, seed)});
+  expand_runs(s);
   return s;
 }
+
+void expand_runs(StudySpec& s) {
+  s.runs.clear();
+  for (const auto& c : s.configs)
+    for (const auto seed : s.seeds) s.runs.push_back({c.name + "-s" + std::to_string(seed), c.name, seed, resolve_run_config(s, c, seed)});
+}
+
+const std::vector<std::pair<std::string, std::string>>& study_owned_keys() { return kStudyOwned; }
 
 ppo::PpoConfig resolve_run_config(const StudySpec& spec, const StudyConfig& config, std::uint64_t seed) {
   // The task decides the defaults, so find env and continuous first.

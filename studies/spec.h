@@ -83,6 +83,11 @@ StudySpec load_study(const std::string& name_or_path);
 StudySpec parse_study(const std::string& text, const std::string& path,
                       const std::vector<std::string>& extra_keys = {});
 
+// spec.runs from spec.configs x spec.seeds, config-major, each resolved (resolve_run_config).
+void expand_runs(StudySpec& spec);
+// The ppo-train keys a study sets on every run, each with the study key that sets it.
+const std::vector<std::pair<std::string, std::string>>& study_owned_keys();
+
 // The resolved run config of one (config, seed): defaults for the task < base < config < the
 // study's seed, budget, eval schedule and threads. Throws naming the config.
 ppo::PpoConfig resolve_run_config(const StudySpec& spec, const StudyConfig& config, std::uint64_t seed);

@@ -120,8 +120,8 @@ TuneSpec parse_tune(const std::string& text, const std::string& path) {
     Param p;
     p.key = kv.first.as<std::string>();
     const auto& b = kv.second;
-    for (const char* owned : {"seed", "total_steps", "eval_every", "eval_episodes", "threads"})
-      if (p.key == owned) fail(path, kv.first, "search: '" + p.key + "' is set by the study, not tunable");
+    for (const auto& [owned, by] : study_owned_keys())
+      if (p.key == owned) fail(path, kv.first, "search: '" + p.key + "' is set by the study ('" + by + "'), not tunable");
     std::string type;
     for (const auto& info : ppo::config_keys())
       if (info.name == p.key) type = info.type;
@@ -320,9 +320,7 @@ StudySpec sub_study(const TuneSpec& spec, const std::string& name, const std::st
   s.configs = configs;
   s.seeds = seeds;
   s.baseline = configs.back().name;
-  s.runs.clear();
-  for (const auto& c : s.configs)
-    for (const auto seed : seeds) s.runs.push_back({c.name + "-s" + std::to_string(seed), c.name, seed, resolve_run_config(s, c, seed)});
+  expand_runs(s);
   return s;
 }
 

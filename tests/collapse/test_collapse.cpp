@@ -189,11 +189,12 @@ TEST(Golden, AdamPpoSeed1ReproducesTheStoredCurve) {
   const auto stored = studies::curve_metrics(steps, values, rule());
   for (std::size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(o.curve.steps[i], want[i].first);
-    if (same_build)
+    if (same_build) {
       EXPECT_NEAR(o.curve.values[i], want[i].second, 1e-4)
           << "evaluation " << i << " at step " << want[i].first << " changed: training behaviour is not what it was.\n"
           << "If the change was meant to alter training, regenerate: KERB_REGENERATE_GOLDEN=1 ctest -R Golden\n"
           << o.what;
+    }
   }
   if (!same_build) {
     EXPECT_NEAR(o.curve.metrics.peak, stored.peak, kCrossBuildTolerance)
