@@ -28,3 +28,4 @@ threads: 1
 collapse: {smooth: 3, final_window: 3, threshold: -400, delta: 0.3, floor: -1400}
 bootstrap: {reps: 20000, confidence: 0.95, seed: 0}
 baseline: adam_0.9_0.999
+train_bin: 50000

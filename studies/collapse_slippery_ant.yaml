@@ -30,3 +30,4 @@ threads: 1
 collapse: {smooth: 5, final_window: 5, threshold: 1000, delta: 0.3, floor: 0}
 bootstrap: {reps: 20000, confidence: 0.95, seed: 0}
 baseline: adam_0.9_0.999
+train_bin: 100000

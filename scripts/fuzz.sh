@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (build-fuzz/, -DKERB_FUZZ=ON) and runs each for SECONDS
+# (default 60) from the committed seed corpora in tests/fuzz/corpus/, on copies, so a run never
+# edits the committed files. A target that finds a crash or a broken property stops the script
+# with its reproducer (crash-*, in build-fuzz/findings/<target>/); replay one with
+#   build-fuzz/tests/fuzz/fuzz_<target> build-fuzz/findings/<target>/crash-...
+#   scripts/fuzz.sh [SECONDS]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+cxx=$(command -v clang++-14 || command -v clang++ || true)
+[ -n "$cxx" ] || { echo "fuzz: clang++ not found (Debian: clang-14 libclang-rt-14-dev)" >&2; exit 1; }
+dir=build-fuzz
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" -DKERB_FUZZ=ON \
+  -DKERB_BUILD_TESTS=OFF -DKERB_BUILD_BENCHMARKS=OFF -DKERB_PYTHON=OFF >/dev/null
+targets=(config study track model)
+cmake --build "$dir" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
+for t in "${targets[@]}"; do
+  work=$(mktemp -d)
+  cp -r tests/fuzz/corpus/"$t"/. "$work"/
+  mkdir -p "$dir/findings/$t"
+  dict=()
+  case $t in config | study) dict=(-dict=tests/fuzz/yaml.dict) ;; esac
+  echo "fuzz: $t for ${seconds}s"
+  if ! "$dir/tests/fuzz/fuzz_$t" "$work" "${dict[@]}" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 \
+       -artifact_prefix="$dir/findings/$t/" -print_final_stats=1 > "$dir/findings/$t/log.txt" 2>&1; then
+    tail -40 "$dir/findings/$t/log.txt" >&2
+    echo "fuzz: $t found a failure; reproducer in $dir/findings/$t/" >&2
+    rm -rf "$work"
+    exit 1
+  fi
+  grep -E "stat::number_of_executed_units|stat::new_units_added" "$dir/findings/$t/log.txt" | tr '\n' ' '
+  echo
+  rm -rf "$work"
+done
+echo "fuzz: every target ran ${seconds}s without a failure"
