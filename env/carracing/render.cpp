@@ -9,7 +9,6 @@
 namespace kerb::env {
 namespace {
 
-constexpr Rgb8 kKerbWhite{255, 255, 255}, kKerbRed{255, 0, 0};
 constexpr Rgb kKerbWhiteF{255, 255, 255}, kKerbRedF{255, 0, 0};
 constexpr Rgb8 kHullColor{204, 0, 0}, kWheelColor{0, 0, 0}, kWheelStripe{77, 77, 77};
 constexpr Rgb8 kMudColor{102, 102, 0};
