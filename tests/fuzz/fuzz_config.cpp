@@ -1,6 +1,7 @@
 // The ppo-train config registry: YAML text, then `--set key=value` lines after a "---" line.
 // Holds: bad input is a std::invalid_argument with a message (any other exception or a crash is a
 // finding); an accepted config passes validate() and round-trips through to_yaml exactly.
+#include <stdexcept>
 #include <string>
 
 #include "fuzz_check.h"

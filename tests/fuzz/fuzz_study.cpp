@@ -1,6 +1,7 @@
 // Study files and tuning files (studies/spec.h, studies/tune.h). Holds: bad input is a
 // std::invalid_argument with a message; an accepted study has configs x seeds runs, each with a
 // config that validates and the study's budget and seed.
+#include <stdexcept>
 #include <string>
 
 #include "fuzz_check.h"

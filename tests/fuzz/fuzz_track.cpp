@@ -1,5 +1,6 @@
 // Track JSON (env/carracing/track.h). Holds: bad input is a std::runtime_error with a message; an
 // accepted track round-trips through track_to_json bit for bit.
+#include <stdexcept>
 #include <string>
 
 #include "env/carracing/track.h"
