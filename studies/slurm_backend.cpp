@@ -82,6 +82,7 @@ struct History {
   double wall_s = 0;
   std::string last = "none";  // none | start | done | diverged | paused | failed
   std::string message;
+  bool last_start_resumed = false;
 };
 
 History read_history(const std::string& dir) {
@@ -99,6 +100,7 @@ History read_history(const std::string& dir) {
     if (ev == "start") {
       ++h.starts;
       h.last = "start";
+      h.last_start_resumed = e.value("resume", false);
     } else if (ev == "end") {
       h.last = e.value("status", "failed");
       h.wall_s += e.value("wall_s", 0.0);
@@ -251,6 +253,8 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
     return todo.size();
   };
 
+  std::map<std::string, int> seen_starts;  // run id -> starts already announced (or made before this driver)
+  for (const auto& run : spec.runs) seen_starts[run.id] = read_history(run_dir(spec, run)).starts;
   const std::size_t submitted = submit(false);
   if (opt.detach) {
     log << fmt::format("study: detached; `study status {}` shows progress, `study run {}` attaches again, "
@@ -266,26 +270,36 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
   std::signal(SIGTERM, [](int) { g_stop = 1; });
   const auto t0 = Clock::now();
   auto last_progress = t0;
-  std::map<std::string, int> seen_starts;  // run id -> starts already announced
   std::set<std::string> was_active;
+  for (const auto& [id, t] : active_runs(spec)) was_active.insert(id);
+  std::map<std::string, Clock::time_point> delayed;  // requeued tasks Slurm holds back, since when
   const long total_steps = long(spec.runs.size()) * spec.budget;
   long steps_last = 0, steps_done_here = 0;
   for (const auto& st : scan_runs(spec)) steps_last += finished(st.status) ? spec.budget : st.step;
   while (true) {
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
     const auto active = active_runs(spec);
-    for (const auto& [id, t] : active)
-      if (t.state == "PENDING" && t.reason == "BeginTime") start_now(t.id());  // a requeue's 120 s delay
+    // Slurm holds a requeued task back 120 s. Start it sooner, but not within the second of its
+    // requeue: a credential made in that second counts as revoked, and the task dies unstarted.
+    for (const auto& [id, t] : active) {
+      if (t.state != "PENDING" || t.reason != "BeginTime") {
+        delayed.erase(id);
+        continue;
+      }
+      const auto [it, fresh] = delayed.emplace(id, Clock::now());
+      if (!fresh && Clock::now() - it->second > std::chrono::seconds(3)) start_now(t.id()), delayed.erase(it);
+    }
     for (const auto& run : spec.runs) {
       const std::string dir = run_dir(spec, run);
       const History h = read_history(dir);
-      if (h.starts > seen_starts[run.id] && h.last == "start") {
+      // A start is announced even when the task has already ended by this poll (a short resume).
+      if (h.starts > seen_starts[run.id]) {
         seen_starts[run.id] = h.starts;
-        m.runs[run.id].status = RunStatus::kRunning;
+        if (h.last == "start") m.runs[run.id].status = RunStatus::kRunning;
         m.runs[run.id].attempts = h.starts;
         save();
-        log << fmt::format("study: start {} ({}) [slurm {}]\n", run.id, h.starts > 1 ? "resume" : "fresh",
-                           active.count(run.id) ? active.at(run.id).id() : std::string("?"));
+        log << fmt::format("study: start {} ({}) [slurm {}]\n", run.id, h.last_start_resumed ? "resume" : "fresh",
+                           active.count(run.id) ? active.at(run.id).id() : std::string("-"));
       }
       if (was_active.count(run.id) && !active.count(run.id)) {
         auto& r = m.runs[run.id];
@@ -358,6 +372,10 @@ int run_task(const std::string& tasks_file, int index, std::ostream& log) {
                                             list.runs.size()));
   const auto& entry = list.runs[std::size_t(index)];
   const std::string& dir = entry.dir;
+  if (fs::exists(dir + "/result.json")) {  // a requeue of a task that had finished: nothing to redo
+    log << fmt::format("study task: {} is already finished ({}/result.json)\n", entry.id, dir);
+    return 0;
+  }
   const char* array = std::getenv("SLURM_ARRAY_JOB_ID");
   const char* job_id = std::getenv("SLURM_JOB_ID");
   const std::string job = array ? fmt::format("{}_{}", array, index) : (job_id ? job_id : "local");
@@ -404,7 +422,14 @@ int run_task(const std::string& tasks_file, int index, std::ostream& log) {
     append_event(dir, end);
     if (g_signal == SIGUSR1 && array) {
       log << fmt::format("study task: {} checkpointed before the time limit; requeueing {}\n", entry.id, job);
-      requeue(job);
+      // Wait here for the requeue's SIGTERM: a task that exited at once could complete before Slurm
+      // acted on the requeue, and then nothing would run it again.
+      if (requeue(job)) {
+        g_signal = 0;
+        for (int i = 0; i < 1200 && g_signal != SIGTERM; ++i) ::usleep(100'000);
+      } else {
+        log << fmt::format("study task: Slurm refused to requeue {}; `study run` resubmits {}\n", job, entry.id);
+      }
     }
     return 0;
   }

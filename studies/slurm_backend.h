@@ -12,8 +12,8 @@
 // Each start and end is a line of runs/<id>/slurm.jsonl; the submissions are in slurm/ (the task
 // list each array's index maps into, and Slurm's own output of each task).
 //
-// The driver stays in the foreground (the local backend's progress lines; tasks Slurm delays after a
-// requeue are started at once) until every run is finished or has failed `max_attempts` times, then
+// The driver stays in the foreground (the local backend's progress lines; tasks Slurm delays 120 s
+// after a requeue are started after 3 s) until every run is finished or has failed `max_attempts` times, then
 // writes the report; or, detached, submits and returns. A rerun asks squeue which runs are pending
 // or running (by the study's job name and each array's submission token) and never submits those.
 #include <iosfwd>

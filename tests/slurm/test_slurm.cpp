@@ -146,10 +146,13 @@ TEST(Slurm, CancelledAndRequeuedTasksResumeFromTheirCheckpoints) {
   // Interrupt both mid-run, once each holds a checkpoint: cancel the first, requeue the second.
   ASSERT_TRUE(wait_until([&] { return fs::exists(r1 / "checkpoint.bin") && fs::exists(r2 / "checkpoint.bin"); }, 120))
       << "the tasks never checkpointed";
-  ASSERT_FALSE(fs::exists(r1 / "result.json")) << "finished before it could be interrupted: raise the budget";
+  ASSERT_FALSE(fs::exists(r1 / "result.json") || fs::exists(r2 / "result.json"))
+      << "finished before it could be interrupted: raise the budget";
   ASSERT_EQ(run_command({"scancel", job_of(r1)}).exit_code, 0);
   ASSERT_EQ(run_command({"scontrol", "requeue", job_of(r2)}).exit_code, 0);
-  ASSERT_TRUE(wait_until([&] { return count_events(r1, "end") == 1 || !slurm_run_states(s).count("adam-s1"); }, 60));
+  // Until Slurm lets go of the cancelled task (a rerun never submits a run Slurm still holds, even
+  // COMPLETING) and the requeued one has checkpointed its pause.
+  ASSERT_TRUE(wait_until([&] { return !slurm_run_states(s).count("adam-s1") && count_events(r2, "end") == 1; }, 60));
   // The rerun attaches to the requeued task (starting it now, not after Slurm's requeue delay) and
   // resubmits the cancelled one; both resume.
   log.str("");
