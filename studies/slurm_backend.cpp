@@ -290,6 +290,8 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
       if (!fresh && Clock::now() - it->second > std::chrono::seconds(3)) start_now(t.id()), delayed.erase(it);
     }
     for (const auto& run : spec.runs) {
+      // Only a run Slurm holds, or held at the last poll, can have a new start or end to report.
+      if (!active.count(run.id) && !was_active.count(run.id)) continue;
       const std::string dir = run_dir(spec, run);
       const History h = read_history(dir);
       // A start is announced even when the task has already ended by this poll (a short resume).

@@ -2,7 +2,7 @@
 // through Slurm gives the local backend's curves bit for bit; cancelled and requeued tasks resume
 // from their checkpoints and end where an uninterrupted run ends; a driver killed mid-study attaches
 // again without submitting twice; a failing task is recorded; without sbatch or a controller the
-// error says so and nothing is written. Skipped when no Slurm controller answers.
+// error says so and nothing is written. Without a controller they fail, unless KERB_SKIP_SLURM=1 says to skip them.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -40,8 +40,11 @@ bool slurm_up() {
   }
 }
 
-#define REQUIRE_SLURM() \
-  if (!slurm_up()) GTEST_SKIP() << "no Slurm controller answers; start one with scripts/slurm-local.sh start"
+// Without a controller these tests fail (scripts/test.sh starts one); KERB_SKIP_SLURM=1 is the one
+// explicit way out, for a machine where Slurm cannot run (test.sh sets it when not root).
+#define REQUIRE_SLURM()                                                                        \
+  if (std::getenv("KERB_SKIP_SLURM")) GTEST_SKIP() << "KERB_SKIP_SLURM is set";                \
+  ASSERT_TRUE(slurm_up()) << "no Slurm controller answers; start one with scripts/slurm-local.sh start"
 
 std::string study_text(const std::string& out, const std::string& backend, long budget, int seeds,
                        const std::string& extra_configs = "", const std::string& extra = "") {
