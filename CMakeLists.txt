@@ -30,6 +30,7 @@ include(cmake/KerbDependencies.cmake)
 set(KERB_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 configure_file(cmake/version.h.in ${KERB_GENERATED_DIR}/kerb/version.h @ONLY)
 
+add_subdirectory(util)
 add_subdirectory(env)
 add_subdirectory(optim)
 add_subdirectory(ppo)

@@ -1,12 +1,11 @@
 # kerb_env: the environments. Knows nothing of learning.
-#   core/       the Env interface, numpy's random stream, vector envs, files, videos
+#   core/       the Env interface, numpy's random stream, vector envs, videos
 #   carracing/  CarRacing-v3 (track, Box2D car and contacts, rasteriser) and the report's pixel pipeline
 #   pendulum/   Pendulum-v1
 #   mujoco/     Gymnasium's v4 locomotion tasks on MuJoCo 2.2.2, with Kerb's own model files
 add_library(kerb_env
   core/numpy_rng.cpp
   core/ziggurat_tables.cpp
-  core/file_io.cpp
   core/data_dir.cpp
   core/vector_env.cpp
   core/video.cpp
@@ -29,8 +28,8 @@ add_library(kerb_env
 target_include_directories(kerb_env PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${KERB_GENERATED_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_env
-  PUBLIC box2d::box2d opencv_core Threads::Threads OpenMP::OpenMP_CXX mujoco::mujoco
-  PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF ZLIB::ZLIB nlohmann_json::nlohmann_json OSMesa::OSMesa)
+  PUBLIC kerb_util box2d::box2d opencv_core Threads::Threads OpenMP::OpenMP_CXX mujoco::mujoco
+  PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json OSMesa::OSMesa)
 # Where the data files live (env/core/data_dir.h): the source tree, for build-tree binaries, and the
 # install prefix's share/kerb, for installed ones.
 target_compile_definitions(kerb_env PRIVATE KERB_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"

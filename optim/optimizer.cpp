@@ -8,30 +8,13 @@
 #include <stdexcept>
 #include <vector>
 
-#include "optim/checksum.h"
+#include "util/binary_io.h"
 
 namespace kerb::optim {
 namespace {
 
-using kerb::fnv1a;
-
-constexpr char kMagic[8] = {'K', 'E', 'R', 'B', 'O', 'P', 'T', '1'};
+const std::string kMagic = "KERBOPT1";
 constexpr std::uint32_t kVersion = 1;
-
-template <class T>
-void put(std::ostream& out, const T& v, std::uint64_t& h) {
-  out.write(reinterpret_cast<const char*>(&v), sizeof v);
-  h = fnv1a(&v, sizeof v, h);
-}
-
-template <class T>
-T get(std::istream& in, std::uint64_t& h, const char* what) {
-  T v{};
-  if (!in.read(reinterpret_cast<char*>(&v), sizeof v))
-    throw std::runtime_error(std::string("optimizer state is truncated (while reading ") + what + ")");
-  h = fnv1a(&v, sizeof v, h);
-  return v;
-}
 
 }  // namespace
 
@@ -59,66 +42,43 @@ StepDiagnostics Optimizer::step(std::span<float> params, std::span<const float> 
 }
 
 void Optimizer::save_state(std::ostream& out) const {
-  std::uint64_t h = fnv1a(kMagic, sizeof kMagic);
-  out.write(kMagic, sizeof kMagic);
-  put(out, kVersion, h);
-  const std::string kind = name();
-  put(out, static_cast<std::uint32_t>(kind.size()), h);
-  out.write(kind.data(), static_cast<std::streamsize>(kind.size()));
-  h = fnv1a(kind.data(), kind.size(), h);
-  put(out, static_cast<std::uint64_t>(n_), h);
-  put(out, static_cast<std::int64_t>(t_), h);
+  util::BinaryWriter w(out);
+  w.bytes(kMagic.data(), kMagic.size());
+  w.pod(kVersion);
+  w.str<std::uint32_t>(name());
+  w.pod(static_cast<std::uint64_t>(n_));
+  w.pod(static_cast<std::int64_t>(t_));
   const auto counters = const_cast<Optimizer*>(this)->state_counters();
-  put(out, static_cast<std::uint32_t>(counters.size()), h);
-  for (std::int64_t c : counters) put(out, c, h);
+  w.pod(static_cast<std::uint32_t>(counters.size()));
+  for (std::int64_t c : counters) w.pod(c);
   const auto bufs = state_buffers_const();
-  put(out, static_cast<std::uint32_t>(bufs.size()), h);
-  for (const auto& b : bufs) {
-    out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size_bytes()));
-    h = fnv1a(b.data(), b.size_bytes(), h);
-  }
-  out.write(reinterpret_cast<const char*>(&h), sizeof h);
-  if (!out) throw std::runtime_error("writing the optimizer state failed (disk full?)");
+  w.pod(static_cast<std::uint32_t>(bufs.size()));
+  for (const auto& b : bufs) w.bytes(b.data(), b.size_bytes());
+  w.finish("the optimizer state");
 }
 
 void Optimizer::load_state(std::istream& in) {
-  char magic[8];
-  if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0)
-    throw std::runtime_error("not a Kerb optimizer state (bad header)");
-  std::uint64_t h = fnv1a(kMagic, sizeof kMagic);
-  const auto version = get<std::uint32_t>(in, h, "version");
+  util::BinaryReader r(in, "optimizer state");
+  r.expect_magic(kMagic, "not a Kerb optimizer state (bad header)");
+  const auto version = r.pod<std::uint32_t>("version");
   if (version != kVersion)
-    throw std::runtime_error("optimizer state version " + std::to_string(version) + " is not supported (expected " +
-                             std::to_string(kVersion) + ")");
-  const auto kind_len = get<std::uint32_t>(in, h, "kind");
-  if (kind_len > 256) throw std::runtime_error("optimizer state is corrupted (kind length)");
-  std::string kind(kind_len, '\0');
-  if (!in.read(kind.data(), kind_len)) throw std::runtime_error("optimizer state is truncated (while reading kind)");
-  h = fnv1a(kind.data(), kind.size(), h);
-  if (kind != name()) throw std::runtime_error("optimizer state is for '" + kind + "', not '" + name() + "'");
-  const auto n = get<std::uint64_t>(in, h, "size");
+    r.fail("of version " + std::to_string(version) + ", which is not supported (expected " + std::to_string(kVersion) + ")");
+  const std::string kind = r.str<std::uint32_t>("kind", 256);
+  if (kind != name()) r.fail("for '" + kind + "', not '" + name() + "'");
+  const auto n = r.pod<std::uint64_t>("size");
   if (n != n_)
     throw std::runtime_error("optimizer state holds " + std::to_string(n) + " parameters; this model has " +
                              std::to_string(n_));
-  const auto t = get<std::int64_t>(in, h, "step count");
+  const auto t = r.pod<std::int64_t>("step count");
   const auto counters = state_counters();
-  const auto ncount = get<std::uint32_t>(in, h, "counter count");
-  if (ncount != counters.size()) throw std::runtime_error("optimizer state has a different set of counters");
-  std::vector<std::int64_t> staged_counters(ncount);
-  for (auto& c : staged_counters) c = get<std::int64_t>(in, h, "counters");
-  const auto nbuf = get<std::uint32_t>(in, h, "buffer count");
+  if (r.pod<std::uint32_t>("counter count") != counters.size()) r.fail("of a different set of counters");
+  std::vector<std::int64_t> staged_counters(counters.size());
+  for (auto& c : staged_counters) c = r.pod<std::int64_t>("counters");
   const auto bufs = state_buffers();
-  if (nbuf != bufs.size()) throw std::runtime_error("optimizer state has a different set of buffers");
+  if (r.pod<std::uint32_t>("buffer count") != bufs.size()) r.fail("of a different set of buffers");
   std::vector<std::vector<float>> staged(bufs.size(), std::vector<float>(n_));
-  for (auto& b : staged) {
-    if (!in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(b.size() * sizeof(float))))
-      throw std::runtime_error("optimizer state is truncated (while reading buffers)");
-    h = fnv1a(b.data(), b.size() * sizeof(float), h);
-  }
-  std::uint64_t stored = 0;
-  if (!in.read(reinterpret_cast<char*>(&stored), sizeof stored))
-    throw std::runtime_error("optimizer state is truncated (checksum missing)");
-  if (stored != h) throw std::runtime_error("optimizer state is corrupted (checksum mismatch)");
+  for (auto& b : staged) r.bytes(b.data(), b.size() * sizeof(float), "buffers");
+  r.finish();
   // Only now, with everything checked, replace the live state.
   for (std::size_t k = 0; k < bufs.size(); ++k) std::memcpy(bufs[k].data(), staged[k].data(), n_ * sizeof(float));
   for (std::size_t k = 0; k < counters.size(); ++k) counters[k] = staged_counters[k];

@@ -2,25 +2,17 @@
 add_library(kerb_nn nn/layers.cpp nn/sequential.cpp nn/weights.cpp)
 target_include_directories(kerb_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
-target_link_libraries(kerb_nn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX kerb_optim PRIVATE kerb_flags)
+target_link_libraries(kerb_nn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX kerb_util PRIVATE kerb_flags)
 
 add_executable(nn-bench nn/tools/nn_bench.cpp)
 target_link_libraries(nn-bench PRIVATE kerb_nn kerb_optim kerb_flags CLI11::CLI11 fmt::fmt)
 
 # kerb_ppo: the actor-critic, PPO's loss and GAE, the trainer and evaluation.
-add_library(kerb_ppo config.cpp provenance.cpp csv_table.cpp actor_critic.cpp obs_normalizer.cpp gae.cpp loss.cpp evaluate.cpp
-  trainer.cpp plot.cpp plasticity.cpp)
+add_library(kerb_ppo config.cpp policy.cpp actor_critic.cpp obs_normalizer.cpp gae.cpp loss.cpp evaluate.cpp
+  rollout.cpp update.cpp faults.cpp run_log.cpp checkpoint.cpp trainer.cpp plasticity.cpp)
 target_include_directories(kerb_ppo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
-target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env PRIVATE kerb_flags yaml-cpp fmt::fmt
-  opencv_imgproc opencv_imgcodecs)
-# The commit the binaries are built from, refreshed at every build (ppo/provenance.h).
-set(KERB_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/kerb_build_info.h)
-add_custom_target(kerb_build_info
-  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${KERB_BUILD_INFO} -P ${PROJECT_SOURCE_DIR}/cmake/KerbBuildInfo.cmake
-  BYPRODUCTS ${KERB_BUILD_INFO} COMMENT "" VERBATIM)
-add_dependencies(kerb_ppo kerb_build_info)
-target_include_directories(kerb_ppo PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env kerb_util PRIVATE kerb_flags yaml-cpp fmt::fmt)
 
 add_executable(ppo-train apps/ppo_train.cpp)
 target_link_libraries(ppo-train PRIVATE kerb_ppo kerb_flags CLI11::CLI11 fmt::fmt)

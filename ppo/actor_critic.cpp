@@ -6,7 +6,8 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "optim/checksum.h"
+#include "util/binary_io.h"
+#include "util/checksum.h"
 
 namespace kerb::ppo {
 namespace {
@@ -34,14 +35,14 @@ std::unique_ptr<nn::Sequential<float>> make_head(nn::Shape in, int out) {
 }  // namespace
 
 ActorCritic::ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg)
-    : discrete_(spec.discrete()),
-      act_dim_(spec.discrete() ? spec.num_actions : spec.action_dim),
+    : head_(spec, cfg.distribution),
       shared_(cfg.shared_trunk),
       pixels_(spec.obs_type == env::ObsType::kU8),
       obs_size_(spec.obs_size()) {
   trunk_pi_ = make_trunk(spec, cfg);
   if (!shared_) trunk_v_ = make_trunk(spec, cfg);
-  head_pi_ = make_head(trunk_pi_->output_shape(), act_dim_);
+  const int act_dim = head_.dim();
+  head_pi_ = make_head(trunk_pi_->output_shape(), act_dim);
   head_v_ = make_head(trunk_pi_->output_shape(), 1);
   // Initialise each part with its own seed stream, then move everything into one buffer.
   if (cfg.init == "lecun") {
@@ -55,7 +56,7 @@ ActorCritic::ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg)
   }
   std::size_t n = trunk_pi_->num_params() + head_pi_->num_params() + head_v_->num_params();
   if (trunk_v_) n += trunk_v_->num_params();
-  n += discrete_ ? 0 : act_dim_;
+  n += log_std_size();
   params_.assign(n, 0.f);
   grads_.assign(n, 0.f);
   std::size_t off = 0;
@@ -65,8 +66,7 @@ ActorCritic::ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg)
     off += s->num_params();
   }
   log_std_off_ = off;
-  if (!discrete_)
-    for (int j = 0; j < act_dim_; ++j) params_[off + j] = static_cast<float>(cfg.log_std_init);
+  for (float& ls : log_std()) ls = static_cast<float>(cfg.log_std_init);
 }
 
 void ActorCritic::load_obs(const std::uint8_t* obs, int batch) {
@@ -113,7 +113,7 @@ void ActorCritic::save(std::ostream& out) const {
   const std::uint64_t n = params_.size();
   out.write(reinterpret_cast<const char*>(&n), sizeof n);
   out.write(reinterpret_cast<const char*>(params_.data()), static_cast<std::streamsize>(n * sizeof(float)));
-  const std::uint64_t h = fnv1a(params_.data(), n * sizeof(float));
+  const std::uint64_t h = util::fnv1a(params_.data(), n * sizeof(float));
   out.write(reinterpret_cast<const char*>(&h), sizeof h);
 }
 
@@ -127,8 +127,85 @@ void ActorCritic::load(std::istream& in) {
   if (!in.read(reinterpret_cast<char*>(staged.data()), static_cast<std::streamsize>(n * sizeof(float))) ||
       !in.read(reinterpret_cast<char*>(&h), sizeof h))
     throw std::runtime_error("model weights are truncated");
-  if (h != fnv1a(staged.data(), n * sizeof(float))) throw std::runtime_error("model weights are corrupted (checksum)");
+  if (h != util::fnv1a(staged.data(), n * sizeof(float))) throw std::runtime_error("model weights are corrupted (checksum)");
   std::memcpy(params_.data(), staged.data(), n * sizeof(float));
+}
+
+namespace {
+
+const std::string kWeightsMagic = "KERBAC01";
+constexpr std::uint32_t kWeightsVersion = 1;
+
+}  // namespace
+
+// Each part in buffer order, with its layers; the log std last as a part of its own.
+std::vector<std::pair<std::string, const nn::Sequential<float>*>> ActorCritic::parts() const {
+  std::vector<std::pair<std::string, const nn::Sequential<float>*>> p{{"policy trunk", trunk_pi_.get()}};
+  if (trunk_v_) p.emplace_back("value trunk", trunk_v_.get());
+  p.emplace_back("policy head", head_pi_.get());
+  p.emplace_back("value head", head_v_.get());
+  return p;
+}
+
+void ActorCritic::save_weights(std::ostream& out) const {
+  util::BinaryWriter w(out);
+  w.bytes(kWeightsMagic.data(), kWeightsMagic.size());
+  w.pod(kWeightsVersion);
+  const auto ps = parts();
+  w.pod(static_cast<std::uint32_t>(ps.size()));
+  for (const auto& [name, net] : ps) {
+    w.str<std::uint32_t>(name);
+    w.pod(static_cast<std::uint32_t>(net->num_layers()));
+    for (std::size_t i = 0; i < net->num_layers(); ++i) {
+      w.str<std::uint32_t>(net->layer(i).name());
+      w.pod(static_cast<std::uint64_t>(net->layer(i).num_params()));
+    }
+  }
+  w.pod(static_cast<std::uint64_t>(log_std_size()));
+  w.pod(static_cast<std::uint64_t>(params_.size()));
+  w.bytes(params_.data(), params_.size() * sizeof(float));
+  w.finish("the model weights");
+}
+
+void ActorCritic::load_weights(std::istream& in) {
+  const auto start = in.tellg();
+  char head[8] = {};
+  in.read(head, sizeof head);
+  in.clear();
+  in.seekg(start);
+  if (std::string(head, sizeof head) != kWeightsMagic) return load(in);  // the flat form older runs wrote
+  util::BinaryReader r(in, "model weights");
+  r.expect_magic(kWeightsMagic, "not Kerb model weights (bad header)");
+  const auto version = r.pod<std::uint32_t>("version");
+  if (version != kWeightsVersion)
+    r.fail("of version " + std::to_string(version) + ", which is not supported (expected " +
+           std::to_string(kWeightsVersion) + ")");
+  const auto ps = parts();
+  const auto nparts = r.pod<std::uint32_t>("part count");
+  if (nparts != ps.size())
+    r.fail("for a network of " + std::to_string(nparts) + " parts; this model has " + std::to_string(ps.size()) +
+           " (" + describe() + ")");
+  for (const auto& [name, net] : ps) {
+    const std::string got = r.str<std::uint32_t>("part name", 256);
+    if (got != name) r.fail("for a network whose next part is the " + got + "; this model's is the " + name);
+    const auto layers = r.pod<std::uint32_t>("layer count");
+    if (layers != net->num_layers())
+      r.fail("for a " + name + " of " + std::to_string(layers) + " layers; this model's is " + net->describe());
+    for (std::size_t i = 0; i < layers; ++i) {
+      const std::string layer = r.str<std::uint32_t>("layer name", 4096);
+      const auto n = r.pod<std::uint64_t>("layer size");
+      if (layer != net->layer(i).name() || n != net->layer(i).num_params())
+        r.fail("for a " + name + " whose layer " + std::to_string(i + 1) + " is " + layer + " (" + std::to_string(n) +
+               " parameters); this model's is " + net->layer(i).name() + " (" +
+               std::to_string(net->layer(i).num_params()) + ")");
+    }
+  }
+  if (r.pod<std::uint64_t>("log std size") != log_std_size()) r.fail("for another action size");
+  if (r.pod<std::uint64_t>("parameter count") != params_.size()) r.fail("for another parameter count");
+  std::vector<float> staged(params_.size());
+  r.bytes(staged.data(), staged.size() * sizeof(float), "parameters");
+  r.finish();
+  std::memcpy(params_.data(), staged.data(), staged.size() * sizeof(float));
 }
 
 }  // namespace kerb::ppo

@@ -8,11 +8,14 @@
 #include <iosfwd>
 #include <memory>
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "env/core/env.h"
 #include "ppo/config.h"
 #include "ppo/nn/sequential.h"
+#include "ppo/policy.h"
 
 namespace kerb::ppo {
 
@@ -34,24 +37,36 @@ class ActorCritic {
 
   std::span<float> params() { return params_; }
   std::span<float> grads() { return grads_; }
-  std::span<float> log_std() { return {params_.data() + log_std_off_, static_cast<std::size_t>(act_dim_)}; }
-  std::span<float> log_std_grad() { return {grads_.data() + log_std_off_, static_cast<std::size_t>(act_dim_)}; }
+  // The Gaussians' log std (empty for a categorical head).
+  std::span<float> log_std() { return {params_.data() + log_std_off_, log_std_size()}; }
+  std::span<const float> log_std() const { return {params_.data() + log_std_off_, log_std_size()}; }
+  std::span<float> log_std_grad() { return {grads_.data() + log_std_off_, log_std_size()}; }
   // The networks, for diagnostics; the value trunk is null when the trunk is shared.
   nn::Sequential<float>& policy_trunk() { return *trunk_pi_; }
   const nn::Sequential<float>& policy_head() const { return *head_pi_; }
   const nn::Sequential<float>* value_trunk() const { return trunk_v_.get(); }
   const nn::Sequential<float>& value_head() const { return *head_v_; }
   const Matf& inputs() const { return x_; }  // the batch load_obs() made
-  int action_dim() const { return act_dim_; }  // continuous dims, or the number of discrete actions
-  bool discrete() const { return discrete_; }
+  const PolicyHead& head() const { return head_; }
+  int action_dim() const { return head_.dim(); }  // continuous dims, or the number of discrete actions
+  bool discrete() const { return head_.discrete(); }
   std::string describe() const;
 
-  void save(std::ostream& out) const;  // flat parameters with a checksum
+  // The flat parameters with a checksum: the model section of a checkpoint, whose config already
+  // fixes the architecture.
+  void save(std::ostream& out) const;
   void load(std::istream& in);
+  // model.bin: versioned, with each part's layer list (names and sizes), so weights of another
+  // architecture are refused by name even when the parameter count agrees. load_weights also reads
+  // the flat files older Kerb wrote as model.bin, which carry only the count.
+  void save_weights(std::ostream& out) const;
+  void load_weights(std::istream& in);
 
  private:
-  bool discrete_;
-  int act_dim_;
+  std::vector<std::pair<std::string, const nn::Sequential<float>*>> parts() const;
+  std::size_t log_std_size() const { return discrete() ? 0 : static_cast<std::size_t>(action_dim()); }
+
+  PolicyHead head_;
   bool shared_;
   bool pixels_;
   std::size_t obs_size_;

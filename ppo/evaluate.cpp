@@ -58,13 +58,6 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
   return std::make_unique<env::CarRacingEnv>(p, aids);
 }
 
-void to_env_action(const env::EnvSpec& spec, const float* a, float* out) {
-  for (int j = 0; j < spec.action_dim; ++j) {
-    const float x = std::clamp(a[j], -1.f, 1.f);
-    out[j] = spec.action_low[j] + 0.5f * (x + 1.f) * (spec.action_high[j] - spec.action_low[j]);
-  }
-}
-
 Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
   const auto probe = make_env(cfg, true);
   Policy p;
@@ -73,7 +66,7 @@ Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("no model.bin in '" + dir + "'");
   try {
-    p.model->load(in);
+    p.model->load_weights(in);
     if (cfg.norm_obs) {
       p.norm = std::make_unique<ObsNormalizer>(probe->spec().obs_size(), cfg.obs_clip);
       p.norm->load(in);
@@ -86,13 +79,12 @@ Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
 
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
                     const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm) {
-  std::mt19937_64 rng(sample_seed);
-  std::normal_distribution<float> normal(0.f, 1.f);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  SamplingRng rng(sample_seed);
   auto e = make_env(cfg, true);
   const env::EnvSpec& spec = e->spec();
+  const PolicyHead& head = model.head();
   std::vector<std::uint8_t> obs(spec.obs_bytes()), seen(norm ? spec.obs_bytes() : 0);
-  std::vector<float> act(std::max(1, spec.action_dim)), env_act(std::max(1, spec.action_dim));
+  std::vector<float> u(head.action_width()), env_act(head.action_width());
   EvalResult res;
   for (int ep = 0; ep < episodes; ++ep) {
     const std::uint64_t seed = seed_base + static_cast<std::uint64_t>(ep);
@@ -113,26 +105,11 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
       model.load_obs(norm ? seen.data() : obs.data(), 1);
       model.forward(false);
       const float* row = model.policy_out().row(0).data();
-      if (spec.discrete()) {
-        int k = static_cast<int>(std::max_element(row, row + spec.num_actions) - row);
-        if (stochastic) {
-          double x = uniform(rng), acc = 0, m = *std::max_element(row, row + spec.num_actions), z = 0;
-          for (int j = 0; j < spec.num_actions; ++j) z += std::exp(row[j] - m);
-          for (int j = 0; j < spec.num_actions; ++j)
-            if ((acc += std::exp(row[j] - m) / z) > x) {
-              k = j;
-              break;
-            }
-        }
-        env_act[0] = static_cast<float>(k);
-      } else {
-        const auto ls = model.log_std();
-        for (int j = 0; j < spec.action_dim; ++j) {
-          const float u = stochastic ? row[j] + std::exp(ls[j]) * normal(rng) : row[j];
-          act[j] = cfg.distribution == "tanh_gaussian" ? std::tanh(u) : u;
-        }
-        to_env_action(spec, act.data(), env_act.data());
-      }
+      if (stochastic)
+        head.sample(row, model.log_std().data(), rng, u.data());
+      else
+        head.mode(row, u.data());
+      head.env_action(u.data(), env_act.data());
       const env::EnvStep r = e->step(env_act.data(), obs.data());
       if (rec && car) rec->add(car->car_racing().render_frame());
       if (rec && robot) rec->add(robot_camera->render(robot->task().mutable_data(), env::chase_camera(robot->task().config().task)));

@@ -26,8 +26,6 @@ struct EvalResult {
 
 // The training env of a config (with its training aids) or the evaluation env (without).
 std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation);
-// Maps a normalised action in [-1, 1]^d (already squashed or clipped) to the env's bounds.
-void to_env_action(const env::EnvSpec& spec, const float* a, float* out);
 
 // Episodes on seeds seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first episode.
 // norm: the run's observation normaliser, applied frozen (nullptr: observations as the env gives them).

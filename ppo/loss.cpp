@@ -3,15 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ppo/distributions.h"
-
 namespace kerb::ppo {
-
-double policy_log_prob(const ActorCritic& model, const float* row, const float* action) {
-  if (model.discrete()) return categorical_log_prob(row, model.action_dim(), static_cast<int>(action[0]));
-  auto& m = const_cast<ActorCritic&>(model);
-  return gaussian_log_prob(action, row, m.log_std().data(), model.action_dim());
-}
 
 Minibatch slice(const Minibatch& mb, int first, int count, std::size_t obs_bytes, int action_width) {
   Minibatch s = mb;
@@ -28,22 +20,18 @@ LossStats& operator+=(LossStats& a, const LossStats& b) {
   return a;
 }
 
-LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cfg, bool grads, int total) {
-  const int B = mb.size, A = model.action_dim();
-  model.load_obs(mb.obs, B);
-  model.forward(true);
-  const Matf& pi = model.policy_out();
-  const Matf& v = model.values();
-  Matf dpi = Matf::Zero(B, A), dv = Matf::Zero(B, 1);
-  std::vector<double> dlog_std(model.discrete() ? 0 : A, 0.0);
-  const float* log_std = model.discrete() ? nullptr : model.log_std().data();
-  const int aw = model.discrete() ? 1 : A;
+template <class T>
+LossStats head_loss(const PolicyHead& head, const T* policy, const T* values, const T* log_std, const Minibatch& mb,
+                    const LossConfig& cfg, double inv_b, double entropy_share, T* dpi, T* dv, double* dlog_std) {
+  const int A = head.dim(), aw = head.action_width();
+  const bool grads = dpi != nullptr;
+  if (grads) std::fill(dpi, dpi + static_cast<std::size_t>(mb.size) * A, T(0));
   LossStats s;
-  const double inv_b = 1.0 / std::max(B, total);
-  for (int b = 0; b < B; ++b) {
-    const float* row = pi.row(b).data();
+  for (int b = 0; b < mb.size; ++b) {
+    const T* row = policy + static_cast<std::size_t>(b) * A;
     const float* act = mb.actions + static_cast<std::size_t>(b) * aw;
-    const double logp = policy_log_prob(model, row, act);
+    // The clipped surrogate: d(-min)/d log p = -A r where the unclipped term is the smaller.
+    const double logp = head.log_prob(row, log_std, act);
     const double logratio = logp - mb.old_logp[b];
     const double ratio = std::exp(logratio);
     const double adv = mb.advantages[b];
@@ -52,18 +40,12 @@ LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cf
     s.policy_loss += -std::min(s1, s2) * inv_b;
     s.approx_kl += ((ratio - 1) - logratio) * inv_b;
     s.clip_frac += (std::abs(ratio - 1) > cfg.clip ? 1.0 : 0.0) * inv_b;
-    const double dlogp = (s1 <= s2 ? -adv * ratio : 0.0) * inv_b;  // d policy_loss / d log p_b
-    double h;
-    if (model.discrete()) {
-      h = categorical_entropy(row, A);
-      if (grads) categorical_grads(row, A, static_cast<int>(act[0]), dlogp, -cfg.entropy_coef * inv_b, dpi.row(b).data());
-    } else {
-      h = gaussian_entropy(log_std, A);
-      if (grads) gaussian_log_prob_grad(act, row, log_std, A, dlogp, dpi.row(b).data(), dlog_std.data());
-    }
-    s.entropy += h * inv_b;
+    const double dlogp = (s1 <= s2 ? -adv * ratio : 0.0) * inv_b;
+    s.entropy += head.entropy(row, log_std) * inv_b;
+    if (grads) head.grads(row, log_std, act, dlogp, -cfg.entropy_coef * inv_b, dpi + static_cast<std::size_t>(b) * A, dlog_std);
 
-    const double vb = v(b, 0), ret = mb.returns[b];
+    // The value loss, optionally clipped around the rollout's value.
+    const double vb = values[b], ret = mb.returns[b];
     const double unclipped = (vb - ret) * (vb - ret);
     double dvb;
     if (cfg.clip_value) {
@@ -81,18 +63,35 @@ LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cf
       s.value_loss += 0.5 * unclipped * inv_b;
       dvb = vb - ret;
     }
-    dv(b, 0) = static_cast<float>(cfg.value_coef * dvb * inv_b);
+    if (grads) dv[b] = static_cast<T>(cfg.value_coef * dvb * inv_b);
   }
   s.loss = s.policy_loss + cfg.value_coef * s.value_loss - cfg.entropy_coef * s.entropy;
+  // A diagonal Gaussian's dH/d log s_j = 1 for every sample: the minibatch's bonus at once.
+  if (grads && !head.discrete())
+    for (int j = 0; j < A; ++j) dlog_std[j] -= cfg.entropy_coef * entropy_share;
+  return s;
+}
+
+template LossStats head_loss<float>(const PolicyHead&, const float*, const float*, const float*, const Minibatch&,
+                                    const LossConfig&, double, double, float*, float*, double*);
+template LossStats head_loss<double>(const PolicyHead&, const double*, const double*, const double*, const Minibatch&,
+                                     const LossConfig&, double, double, double*, double*, double*);
+
+LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cfg, bool grads, int total) {
+  const int B = mb.size, A = model.action_dim();
+  model.load_obs(mb.obs, B);
+  model.forward(true);
+  Matf dpi(B, A), dv(B, 1);
+  std::vector<double> dlog_std(model.discrete() ? 0 : A, 0.0);
+  const double inv_b = 1.0 / std::max(B, total);
+  const double share = total > B ? B * inv_b : 1.0;
+  const LossStats s = head_loss<float>(model.head(), model.policy_out().data(), model.values().data(),
+                                       model.log_std().data(), mb, cfg, inv_b, share, grads ? dpi.data() : nullptr,
+                                       grads ? dv.data() : nullptr, dlog_std.data());
   if (grads) {
     model.backward(dpi, dv);
-    if (!model.discrete()) {
-      auto g = model.log_std_grad();
-      // Entropy of a diagonal Gaussian: dH/d log s_j = 1 for every sample.
-      // (Written so a whole minibatch gets exactly the bonus it always got.)
-      const double share = total > B ? B * inv_b : 1.0;
-      for (int j = 0; j < A; ++j) g[j] += static_cast<float>(dlog_std[j] - cfg.entropy_coef * share);
-    }
+    auto g = model.log_std_grad();
+    for (std::size_t j = 0; j < g.size(); ++j) g[j] += static_cast<float>(dlog_std[j]);
   }
   return s;
 }

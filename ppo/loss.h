@@ -29,6 +29,15 @@ struct LossConfig {
   bool clip_value = true;
 };
 
+// The loss of a minibatch from the network's outputs, as a function of them: policy rows
+// (mb.size x head.dim(), row-major), values (mb.size) and the log std (the Gaussians'; null for
+// categorical). Each sample weighs inv_total. With grads it writes dL/d(policy rows) to dpi and
+// dL/d(values) to dv (both overwritten) and adds dL/d(log std) to dlog_std, with the entropy bonus's
+// share entropy_share of the minibatch. T is float in training and double in the gradient check.
+template <class T>
+LossStats head_loss(const PolicyHead& head, const T* policy, const T* values, const T* log_std, const Minibatch& mb,
+                    const LossConfig& cfg, double inv_total, double entropy_share, T* dpi, T* dv, double* dlog_std);
+
 // Forward (training mode), the loss, and (when grads) the gradient accumulated into model.grads().
 // With total > mb.size, mb is one part of a minibatch of `total` samples: means are taken over
 // `total`, so the parts' losses, statistics and gradients sum to the whole minibatch's.
@@ -38,8 +47,5 @@ LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cf
 Minibatch slice(const Minibatch& mb, int first, int count, std::size_t obs_bytes, int action_width);
 
 LossStats& operator+=(LossStats& a, const LossStats& b);
-
-// log p(u) of the current policy output row b (Gaussian without the tanh correction, or categorical).
-double policy_log_prob(const ActorCritic& model, const float* policy_row, const float* action);
 
 }  // namespace kerb::ppo

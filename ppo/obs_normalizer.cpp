@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "optim/checksum.h"
+#include "util/checksum.h"
 
 namespace kerb::ppo {
 
@@ -43,7 +43,7 @@ void ObsNormalizer::save(std::ostream& out) const {
   body.push_back(count_);
   body.insert(body.end(), mean_.begin(), mean_.end());
   body.insert(body.end(), var_.begin(), var_.end());
-  const std::uint64_t h = fnv1a(body.data(), body.size() * sizeof(double));
+  const std::uint64_t h = util::fnv1a(body.data(), body.size() * sizeof(double));
   out.write(kMagic, sizeof kMagic);
   out.write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size() * sizeof(double)));
   out.write(reinterpret_cast<const char*>(&h), sizeof h);
@@ -63,7 +63,7 @@ void ObsNormalizer::load(std::istream& in) {
   if (!in.read(reinterpret_cast<char*>(body.data() + 2), static_cast<std::streamsize>(2 * mean_.size() * sizeof(double))) ||
       !in.read(reinterpret_cast<char*>(&h), sizeof h))
     throw std::runtime_error("observation normaliser is truncated");
-  if (h != fnv1a(body.data(), body.size() * sizeof(double)))
+  if (h != util::fnv1a(body.data(), body.size() * sizeof(double)))
     throw std::runtime_error("observation normaliser is corrupted (checksum)");
   count_ = body[1];
   std::copy(body.begin() + 2, body.begin() + 2 + static_cast<std::ptrdiff_t>(mean_.size()), mean_.begin());

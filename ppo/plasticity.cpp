@@ -4,7 +4,7 @@
 #include <cmath>
 #include <functional>
 
-#include "ppo/nn/eigen.h"
+#include "util/eigen.h"
 
 namespace kerb::ppo {
 

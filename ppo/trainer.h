@@ -1,14 +1,14 @@
 #pragma once
-// One PPO run, in the order the algorithm is stated: collect a rollout from the vector env with the
-// sampling policy, compute GAE (bootstrapping truncated episodes from their final observation),
-// then epochs x shuffled minibatches of the clipped objective with per-minibatch advantage
-// normalisation, global-norm clipping and the configured optimizer; linear LR annealing; periodic
-// evaluation on held-out tracks; atomic checkpoints that resume bit for bit.
+// One PPO run: per iteration a rollout from the vector env with the sampling policy
+// (ppo/rollout.h), the policy's plasticity measures, one PPO update (ppo/update.h) and its log
+// row (ppo/run_log.h); the learning-rate schedule; periodic evaluation on held-out episodes
+// (ppo/evaluate.h); atomic checkpoints that resume bit for bit (ppo/checkpoint.h).
 //
 // The run directory holds: config.yaml (resolved), run.json (command, commit, versions),
 // resumes.jsonl (one line per --resume), updates.csv and updates.jsonl (per-update metrics),
-// episodes.csv (training episodes, true
-// return), eval.csv (learning curve on held-out tracks), checkpoint.bin, and curve.png.
+// episodes.csv (training episodes, true return), eval.csv (learning curve on held-out episodes),
+// checkpoint.bin, model.bin and curve.png.
+#include <memory>
 #include <string>
 
 #include "ppo/config.h"
@@ -39,11 +39,10 @@ class Trainer {
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
-// Loads config.yaml + checkpoint.bin of a run directory into a model, for ppo-eval.
-class ActorCritic;
+// The validated config.yaml of a run directory, for ppo-eval and the study tools.
 PpoConfig load_run_config(const std::string& dir);
 
 }  // namespace kerb::ppo

@@ -6,7 +6,7 @@ find_package(pybind11 CONFIG REQUIRED)
 # NO_EXTRAS: no link-time optimisation (a serial LTO pass of minutes on 2 cores, for glue code).
 pybind11_add_module(_kerb MODULE NO_EXTRAS src/module.cpp src/carracing.cpp src/locomotion.cpp src/envs.cpp src/vector.cpp)
 target_link_libraries(_kerb PRIVATE kerb_env)
-set_target_properties(kerb_env PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into a shared module
+set_target_properties(kerb_env kerb_util PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into a shared module
 target_include_directories(_kerb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(KERB_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 set_target_properties(_kerb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KERB_PYTHON_DIR}/kerb)

@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
-#include "optim/checksum.h"
+#include "util/file_io.h"
+#include "util/checksum.h"
 
 namespace kerb::studies {
 
@@ -31,7 +31,7 @@ RunStatus parse_run_status(const std::string& s) {
 
 bool finished(RunStatus s) { return s == RunStatus::kDone || s == RunStatus::kDiverged; }
 
-std::string hash_text(const std::string& text) { return fmt::format("{:016x}", fnv1a(text.data(), text.size())); }
+std::string hash_text(const std::string& text) { return fmt::format("{:016x}", util::fnv1a(text.data(), text.size())); }
 
 std::string now_utc() {
   const std::time_t t = std::time(nullptr);
@@ -44,7 +44,7 @@ Manifest load_manifest(const std::string& path) {
   Manifest m;
   if (!std::filesystem::exists(path)) return m;
   try {
-    const auto j = nlohmann::json::parse(env::read_file(path));
+    const auto j = nlohmann::json::parse(util::read_file(path));
     m.study = j.at("study");
     m.study_file = j.at("study_file");
     m.study_hash = j.at("study_hash");
@@ -93,7 +93,7 @@ void save_manifest(const std::string& path, const Manifest& m) {
                 {"started", r.started},         {"ended", r.ended},     {"wall_s", r.wall_s},
                 {"message", r.message}};
   }
-  env::write_file_atomic(path, j.dump(2) + "\n");
+  util::write_file_atomic(path, j.dump(2) + "\n");
 }
 
 }  // namespace kerb::studies

@@ -10,10 +10,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
-#include "ppo/csv_table.h"
-#include "ppo/plot.h"
-#include "ppo/provenance.h"
+#include "util/file_io.h"
+#include "util/csv_table.h"
+#include "util/plot.h"
+#include "util/provenance.h"
 #include "studies/binned.h"
 #include "studies/runner.h"
 
@@ -39,9 +39,9 @@ std::vector<double> metric_of(const std::vector<const RunCurve*>& runs, double C
 }
 
 // Per config, the mean over seeds of a per-update trace, smoothed over ~2% of training.
-ppo::Series mean_trace(const std::string& label, const std::vector<const RunCurve*>& runs,
+util::Series mean_trace(const std::string& label, const std::vector<const RunCurve*>& runs,
                        std::vector<double> RunCurve::*trace, cv::Scalar color) {
-  ppo::Series s{label, {}, {}, color, 2, {}, {}};
+  util::Series s{label, {}, {}, color, 2, {}, {}};
   std::size_t n = SIZE_MAX;
   for (const auto* r : runs) n = std::min(n, (r->*trace).size());
   if (runs.empty() || n == 0 || n == SIZE_MAX) return s;
@@ -59,7 +59,7 @@ bool logged(const std::string& path) { return fs::exists(path) || fs::exists(pat
 // The run's training returns and diagnostics per bin, and the collapse rule on the binned returns.
 void bin_run(const std::string& dir, const CollapseRule& rule, long width, long budget, RunCurve& rc) {
   const int bins = bin_count(budget, width);
-  const auto ep = ppo::read_csv_table(dir + "/episodes.csv");
+  const auto ep = util::read_csv_table(dir + "/episodes.csv");
   rc.train_binned = bin_rows(ep.col("step"), ep.col("return"), width, bins);
   std::vector<double> x, y;
   for (int b = 0; b < bins; ++b) {
@@ -69,7 +69,7 @@ void bin_run(const std::string& dir, const CollapseRule& rule, long width, long 
   if (!y.empty()) rc.train_metrics = curve_metrics(x, y, rule);
   rc.diag_binned.assign(plasticity_diagnostics().size(), std::vector<double>(bins, std::nan("")));
   if (!logged(dir + "/updates.csv")) return;
-  const auto up = ppo::read_csv_table(dir + "/updates.csv");
+  const auto up = util::read_csv_table(dir + "/updates.csv");
   for (std::size_t k = 0; k < plasticity_diagnostics().size(); ++k) {
     const auto& d = plasticity_diagnostics()[k];
     const std::string col = diagnostic_column(d, up.header);
@@ -78,9 +78,9 @@ void bin_run(const std::string& dir, const CollapseRule& rule, long width, long 
 }
 
 // Mean over runs per bin with a bootstrap CI band: the aggregate line of a binned plot.
-ppo::Series binned_band(const std::string& label, const std::vector<const std::vector<double>*>& runs,
+util::Series binned_band(const std::string& label, const std::vector<const std::vector<double>*>& runs,
                         const std::vector<double>& steps, cv::Scalar color, BootstrapOptions boot) {
-  ppo::Series s{label, {}, {}, color, 2, {}, {}};
+  util::Series s{label, {}, {}, color, 2, {}, {}};
   boot.reps = std::min(boot.reps, 2000);  // per point: a band, not a headline number
   for (std::size_t b = 0; b < steps.size(); ++b) {
     const auto v = bin_across(runs, b);
@@ -176,10 +176,10 @@ std::string binned_tables(const StudySpec& spec, const StudyReport& rep) {
 void write_binned(const StudySpec& spec, const StudyReport& rep) {
   const int pct = int(std::lround(100 * spec.bootstrap.confidence));
   const auto& diags = plasticity_diagnostics();
-  std::vector<ppo::Series> train;
-  std::vector<std::vector<ppo::Series>> diag(diags.size());
+  std::vector<util::Series> train;
+  std::vector<std::vector<util::Series>> diag(diags.size());
   std::string train_csv = "config,step,runs,mean,lo,hi\n", diag_csv = "config,diagnostic,step,runs,mean,lo,hi\n";
-  auto rows = [](const std::string& prefix, const ppo::Series& s, std::size_t n) {
+  auto rows = [](const std::string& prefix, const util::Series& s, std::size_t n) {
     std::string out;
     for (std::size_t i = 0; i < s.x.size(); ++i)
       out += fmt::format("{},{:.0f},{},{:.6g},{:.6g},{:.6g}\n", prefix, s.x[i], n, s.y[i], s.y_lo[i], s.y_hi[i]);
@@ -193,7 +193,7 @@ void write_binned(const StudySpec& spec, const StudyReport& rep) {
     std::vector<const std::vector<double>*> traces;
     for (const auto* r : runs) {
       traces.push_back(&r->train_binned);
-      ppo::Series seed{"", {}, {}, faint(col), 1, {}, {}};
+      util::Series seed{"", {}, {}, faint(col), 1, {}, {}};
       for (std::size_t b = 0; b < steps.size(); ++b)
         if (std::isfinite(r->train_binned[b])) seed.x.push_back(steps[b]), seed.y.push_back(r->train_binned[b]);
       train.push_back(seed);
@@ -208,29 +208,29 @@ void write_binned(const StudySpec& spec, const StudyReport& rep) {
       diag_csv += rows(c.name + "," + diags[k].column, diag[k].back(), runs.size());
     }
   }
-  std::stable_partition(train.begin(), train.end(), [](const ppo::Series& s) { return s.label.empty(); });
-  ppo::write_line_plot(spec.out + "/train_curves.png",
+  std::stable_partition(train.begin(), train.end(), [](const util::Series& s) { return s.label.empty(); });
+  util::write_line_plot(spec.out + "/train_curves.png",
                        fmt::format("{}: training-episode return per {} steps (seeds faint)", spec.name, spec.train_bin),
                        "agent steps", "return", train, 1000, 560);
   for (std::size_t k = 0; k < diags.size(); ++k)
-    ppo::write_line_plot(spec.out + "/diag_" + diags[k].column + ".png",
+    util::write_line_plot(spec.out + "/diag_" + diags[k].column + ".png",
                          fmt::format("{} (mean over seeds, {}% CI)", diags[k].title, pct), "agent steps", diags[k].unit,
                          diag[k], 1000, 500);
-  env::write_file_atomic(spec.out + "/train_curves.csv", train_csv);
-  env::write_file_atomic(spec.out + "/diagnostics.csv", diag_csv);
+  util::write_file_atomic(spec.out + "/train_curves.csv", train_csv);
+  util::write_file_atomic(spec.out + "/diagnostics.csv", diag_csv);
 }
 
 }  // namespace
 
 RunCurve load_run_curve(const std::string& dir, const CollapseRule& rule, long train_bin, long budget) {
   RunCurve rc;
-  const auto ev = ppo::read_csv_table(dir + "/eval.csv");
+  const auto ev = util::read_csv_table(dir + "/eval.csv");
   rc.steps = ev.col("step");
   rc.values = ev.col("mean");
   if (rc.values.empty()) throw std::runtime_error(dir + "/eval.csv has no evaluations yet");
   rc.metrics = curve_metrics(rc.steps, rc.values, rule);
   if (logged(dir + "/updates.csv")) {
-    const auto up = ppo::read_csv_table(dir + "/updates.csv");
+    const auto up = util::read_csv_table(dir + "/updates.csv");
     rc.update_steps = up.col("step");
     rc.max_step_over_lr = up.col("max_step_over_lr");
     rc.frac_exceeds = up.col("frac_step_exceeds_lr");
@@ -348,9 +348,9 @@ void write_report(const StudySpec& spec, std::ostream& log) {
       curve += fmt::format("{},{},{:.0f},{:.4f},{:.4f},{:.4f}\n", r.config, r.seed, r.steps[i], r.values[i], sm[i],
                            peak - sm[i]);
     }
-    env::write_file_atomic(out + "/runs/" + r.id + ".csv", curve);
+    util::write_file_atomic(out + "/runs/" + r.id + ".csv", curve);
   }
-  env::write_file_atomic(out + "/runs.csv", runs_csv);
+  util::write_file_atomic(out + "/runs.csv", runs_csv);
 
   // summary.csv
   std::string sum_csv =
@@ -365,7 +365,7 @@ void write_report(const StudySpec& spec, std::ostream& log) {
                            iv(c.drop_iqm), c.max_drawdown_mean, c.cvar_drawdown_mean, c.collapsed, iv(c.collapse_rate),
                            c.not_learning, c.diverged, iv(c.p_improve), c.max_step_over_lr, c.frac_exceeds);
   }
-  env::write_file_atomic(out + "/summary.csv", sum_csv);
+  util::write_file_atomic(out + "/summary.csv", sum_csv);
 
   // summary.md
   std::string md = fmt::format("# Study `{}`\n\n", spec.name);
@@ -374,14 +374,14 @@ void write_report(const StudySpec& spec, std::ostream& log) {
       "Reproduce: `study run {}` (then `study report {}`). Report written {} by `study` of commit `{}`{}.\n\n"
       "{} of {} runs finished ({} configs x {} seeds, {} agent steps each); {} unfinished runs are not in the "
       "tables.\n\n",
-      spec.path, spec.path, now_utc(), ppo::source_commit(), ppo::source_dirty() ? " (with uncommitted changes)" : "",
+      spec.path, spec.path, now_utc(), util::source_commit(), util::source_dirty() ? " (with uncommitted changes)" : "",
       rep.runs.size(), spec.runs.size(), spec.configs.size(), spec.seeds.size(), spec.budget, rep.unfinished);
   // Which code made the runs: the commit in each run's run.json (and of any --resume).
   std::map<std::string, int> commits;
   for (const auto& r : rep.runs) {
     const std::string dir = spec.out + "/runs/" + r.id;
     try {
-      const auto j = nlohmann::json::parse(env::read_file(dir + "/run.json"));
+      const auto j = nlohmann::json::parse(util::read_file(dir + "/run.json"));
       std::string c = j.value("commit", "unknown").substr(0, 7);
       if (j.value("dirty", false)) c += " (dirty)";
       commits[c] += 1;
@@ -426,11 +426,11 @@ void write_report(const StudySpec& spec, std::ostream& log) {
                       to_string(r.status), to_string(m.verdict), m.peak, m.time_of_peak, m.final, m.drop_from_peak,
                       m.max_drawdown, m.cvar_drawdown);
   }
-  env::write_file_atomic(out + "/summary.md", md);
+  util::write_file_atomic(out + "/summary.md", md);
 
   // Plots.
-  std::vector<ppo::Series> curves, max_step, frac;
-  std::vector<ppo::Bar> bars;
+  std::vector<util::Series> curves, max_step, frac;
+  std::vector<util::Bar> bars;
   for (std::size_t ci_ = 0; ci_ < rep.configs.size(); ++ci_) {
     const auto& c = rep.configs[ci_];
     const cv::Scalar col = palette(ci_);
@@ -440,7 +440,7 @@ void write_report(const StudySpec& spec, std::ostream& log) {
     for (const auto* r : runs) curves.push_back({"", r->steps, r->values, faint(col), 1, {}, {}});
     std::size_t n = 0;
     for (const auto* r : runs) n = std::max(n, r->values.size());
-    ppo::Series agg{fmt::format("{} (IQM of {}, {}% CI)", c.name, runs.size(), pct), {}, {}, col, 2, {}, {}};
+    util::Series agg{fmt::format("{} (IQM of {}, {}% CI)", c.name, runs.size(), pct), {}, {}, col, 2, {}, {}};
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<double> at;
       double step = 0;
@@ -458,14 +458,14 @@ void write_report(const StudySpec& spec, std::ostream& log) {
     frac.push_back(mean_trace(c.name, runs, &RunCurve::frac_exceeds, col));
   }
   // Labelled series last so the legend reads cleanly over the faint seeds.
-  std::stable_partition(curves.begin(), curves.end(), [](const ppo::Series& s) { return s.label.empty(); });
-  ppo::write_line_plot(out + "/curves.png", fmt::format("{}: evaluation return (seeds faint)", spec.name),
+  std::stable_partition(curves.begin(), curves.end(), [](const util::Series& s) { return s.label.empty(); });
+  util::write_line_plot(out + "/curves.png", fmt::format("{}: evaluation return (seeds faint)", spec.name),
                        "agent steps", "return", curves, 1000, 560);
-  ppo::write_bar_plot(out + "/collapse_rate.png", fmt::format("{}: collapse rate, {}% Wilson CI", spec.name, pct),
+  util::write_bar_plot(out + "/collapse_rate.png", fmt::format("{}: collapse rate, {}% Wilson CI", spec.name, pct),
                       "fraction of runs", bars, 0, 1);
-  ppo::write_line_plot(out + "/update_max_step.png", "max |step| / lr per update (mean over seeds)", "agent steps",
+  util::write_line_plot(out + "/update_max_step.png", "max |step| / lr per update (mean over seeds)", "agent steps",
                        "max |dtheta| / lr", max_step, 1000, 500);
-  ppo::write_line_plot(out + "/update_frac_exceeds.png", "fraction of coordinates with |step| > lr (mean over seeds)",
+  util::write_line_plot(out + "/update_frac_exceeds.png", "fraction of coordinates with |step| > lr (mean over seeds)",
                        "agent steps", "fraction", frac, 1000, 500);
   if (spec.train_bin > 0) write_binned(spec, rep);
   log << fmt::format("study report: {} finished runs -> {}/summary.md\n", rep.runs.size(), out);

@@ -21,8 +21,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
-#include "ppo/provenance.h"
+#include "util/file_io.h"
+#include "util/provenance.h"
 #include "studies/report.h"
 #include "studies/slurm_backend.h"
 
@@ -46,7 +46,7 @@ std::pair<long, double> last_update(const std::string& dir) {
   if (!fs::exists(dir + "/updates.csv", ec) && !fs::exists(dir + "/updates.csv.gz", ec)) return {0, 0};
   std::string text;
   try {
-    text = env::read_file_or_gz(dir + "/updates.csv");
+    text = util::read_file_or_gz(dir + "/updates.csv");
   } catch (const std::exception&) {
     return {0, 0};
   }
@@ -94,7 +94,7 @@ std::string config_diff(const std::string& before, const std::string& after) {
 std::string log_tail(const std::string& path, int lines) {
   std::string text;
   try {
-    text = env::read_file(path);
+    text = util::read_file(path);
   } catch (const std::exception&) {
     return "(no log)";
   }
@@ -180,7 +180,7 @@ void write_result(const std::string& dir, const StudyRun& run, RunStatus status,
   nlohmann::ordered_json res{{"run", run.id},          {"config", run.config},  {"seed", run.seed},
                              {"status", to_string(status)}, {"exit_code", exit_code}, {"wall_s", wall_s},
                              {"attempts", attempts},   {"ended", ended}};
-  env::write_file_atomic(dir + "/result.json", res.dump(2) + "\n");
+  util::write_file_atomic(dir + "/result.json", res.dump(2) + "\n");
   // The checkpoint only serves a resume; a finished run keeps model.bin and its curves.
   std::error_code ec;
   fs::remove(dir + "/checkpoint.bin", ec);
@@ -198,12 +198,12 @@ std::vector<RunState> scan_runs(const StudySpec& spec) {
     const std::string dir = run_dir(spec, run);
     const std::string want = ppo::to_yaml(run.cfg);
     if (fs::exists(dir + "/study.yaml")) {
-      const std::string had = env::read_file(dir + "/study.yaml");
+      const std::string had = util::read_file(dir + "/study.yaml");
       if (had != want) st.changed = true, st.diff = config_diff(had, want);
     }
     if (fs::exists(dir + "/result.json")) {
       try {
-        st.status = parse_run_status(nlohmann::json::parse(env::read_file(dir + "/result.json")).at("status"));
+        st.status = parse_run_status(nlohmann::json::parse(util::read_file(dir + "/result.json")).at("status"));
       } catch (const std::exception&) {
         st.status = RunStatus::kPending;  // a result we cannot read is redone
       }
@@ -253,9 +253,9 @@ PreparedStudy prepare_study(const StudySpec& spec, const RunOptions& opt, std::o
   m.study = spec.name;
   m.study_file = spec.path;
   m.study_hash = hash_text(spec.text);
-  m.commit = ppo::source_commit();
-  m.dirty = ppo::source_dirty();
-  m.versions_json = ppo::versions_json();
+  m.commit = util::source_commit();
+  m.dirty = util::source_dirty();
+  m.versions_json = util::versions_json();
   for (const auto& st : states) {
     auto& r = m.runs[st.run->id];
     r.config = st.run->config;
@@ -315,7 +315,7 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
     const std::string dir = run_dir(spec, *run);
     fs::create_directories(dir);
     const std::string yaml = ppo::to_yaml(run->cfg);
-    env::write_file_atomic(dir + "/study.yaml", yaml);
+    util::write_file_atomic(dir + "/study.yaml", yaml);
     const std::vector<std::string> args = ppo_train_args(opt.ppo_train, dir);
     const bool resume = args[1] == "--resume";
     auto& r = m.runs[run->id];

@@ -19,7 +19,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "ppo/trainer.h"
 #include "studies/manifest.h"
 #include "studies/report.h"
@@ -52,13 +52,13 @@ std::string task_list_path(const std::string& out, const std::string& token) {
 void write_task_list(const std::string& path, const TaskList& t) {
   json j{{"ppo_train", t.ppo_train}, {"passive_omp", t.passive_omp}, {"runs", json::array()}};
   for (const auto& r : t.runs) j["runs"].push_back({{"id", r.id}, {"config", r.config}, {"seed", r.seed}, {"dir", r.dir}});
-  env::write_file_atomic(path, j.dump(1) + "\n");
+  util::write_file_atomic(path, j.dump(1) + "\n");
 }
 
 TaskList read_task_list(const std::string& path) {
   TaskList t;
   try {
-    const json j = json::parse(env::read_file(path));
+    const json j = json::parse(util::read_file(path));
     t.ppo_train = j.at("ppo_train").get<std::string>();
     t.passive_omp = j.at("passive_omp").get<bool>();
     for (const auto& r : j.at("runs"))
@@ -220,7 +220,7 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
     for (const auto* run : todo) {
       const std::string dir = run_dir(spec, *run);
       fs::create_directories(dir);
-      env::write_file_atomic(dir + "/study.yaml", ppo::to_yaml(run->cfg));
+      util::write_file_atomic(dir + "/study.yaml", ppo::to_yaml(run->cfg));
     }
     const std::string tok = token();
     const std::string out_abs = fs::absolute(spec.out).string();

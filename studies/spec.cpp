@@ -10,7 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "env/core/data_dir.h"
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 
 namespace fs = std::filesystem;
 
@@ -193,7 +193,7 @@ std::string resolve_study_path(const std::string& arg) {
 
 StudySpec load_study(const std::string& name_or_path) {
   const std::string path = resolve_study_path(name_or_path);
-  return parse_study(env::read_file(path), path);
+  return parse_study(util::read_file(path), path);
 }
 
 StudySpec parse_study(const std::string& text, const std::string& path, const std::vector<std::string>& extra_keys) {

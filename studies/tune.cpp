@@ -16,10 +16,10 @@
 #include <nlopt.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "env/core/file_io.h"
-#include "ppo/csv_table.h"
-#include "ppo/plot.h"
-#include "ppo/provenance.h"
+#include "util/file_io.h"
+#include "util/csv_table.h"
+#include "util/plot.h"
+#include "util/provenance.h"
 #include "studies/report.h"
 #include "studies/runner.h"
 
@@ -99,7 +99,7 @@ bool known_algorithm(const std::string& name) {
 
 TuneSpec load_tune(const std::string& name_or_path) {
   const std::string path = resolve_study_path(name_or_path);
-  return parse_tune(env::read_file(path), path);
+  return parse_tune(util::read_file(path), path);
 }
 
 TuneSpec parse_tune(const std::string& text, const std::string& path) {
@@ -278,7 +278,7 @@ std::string trials_csv(const std::vector<Param>& params, const std::vector<std::
 std::vector<Trial> read_trials_csv(const std::string& path, const std::vector<Param>& params) {
   std::vector<Trial> out;
   if (!fs::exists(path)) return out;
-  const ppo::CsvTable t = ppo::read_csv_table(path);
+  const util::CsvTable t = util::read_csv_table(path);
   for (const auto& p : params)
     if (t.column("u_" + p.key) < 0)
       throw std::invalid_argument(path + " was written for other search parameters (no column u_" + p.key +
@@ -342,19 +342,19 @@ std::vector<double> scores_of(const TuneSpec& spec, const StudySpec& s, const st
 
 void plot_trials(const TuneSpec& spec, const std::vector<Trial>& trials) {
   const std::string out = spec.study.out;
-  ppo::Series pts{"objective", {}, {}, {200, 90, 40}, 2, {}, {}, true}, best{"best so far", {}, {}, {40, 60, 200}, 2, {}, {}};
+  util::Series pts{"objective", {}, {}, {200, 90, 40}, 2, {}, {}, true}, best{"best so far", {}, {}, {40, 60, 200}, 2, {}, {}};
   double b = -std::numeric_limits<double>::infinity();
   for (const auto& t : trials) {
     b = std::max(b, t.objective);
     pts.x.push_back(t.index), pts.y.push_back(t.objective);
     best.x.push_back(t.index), best.y.push_back(b);
   }
-  ppo::write_line_plot(out + "/objective.png", fmt::format("{} ({}): objective per evaluation", spec.study.name, spec.algorithm),
+  util::write_line_plot(out + "/objective.png", fmt::format("{} ({}): objective per evaluation", spec.study.name, spec.algorithm),
                        "evaluation", spec.objective, {pts, best});
   for (std::size_t i = 0; i < spec.params.size(); ++i) {
-    ppo::Series sc{"", {}, {}, {200, 90, 40}, 2, {}, {}, true};
+    util::Series sc{"", {}, {}, {200, 90, 40}, 2, {}, {}, true};
     for (const auto& t : trials) sc.x.push_back(axis_value(spec.params[i], t.values[i])), sc.y.push_back(t.objective);
-    ppo::write_line_plot(out + "/param_" + spec.params[i].key + ".png",
+    util::write_line_plot(out + "/param_" + spec.params[i].key + ".png",
                          fmt::format("{}: objective against {}", spec.study.name, spec.params[i].key),
                          axis_label(spec.params[i]), spec.objective, {sc});
   }
@@ -402,7 +402,7 @@ int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& l
   auto on_trial = [&](const Trial& t) {
     all.push_back(t);
     best = std::max(best, t.objective);
-    env::write_file_atomic(trials_path, trials_csv(spec.params, spec.study.seeds, all));
+    util::write_file_atomic(trials_path, trials_csv(spec.params, spec.study.seeds, all));
     std::string pv;
     for (std::size_t i = 0; i < spec.params.size(); ++i)
       pv += fmt::format("{}{}={}", i ? " " : "", spec.params[i].key, value_text(spec.params[i], t.values[i]));
@@ -440,13 +440,13 @@ int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& l
                                  best_it->objective, spec.fresh_seeds.size(), bm.point, bm.lo, bm.hi, am.point, am.lo,
                                  am.hi);
   for (const auto& [k, v] : with_values(spec, "best", best_it->values).overrides) yaml += k + ": " + v + "\n";
-  env::write_file_atomic(out + "/best.yaml", yaml);
+  util::write_file_atomic(out + "/best.yaml", yaml);
 
   const int pct = int(std::lround(100 * bo.confidence));
   std::string md = fmt::format("# Tuning `{}`\n\nReproduce: `study tune {}`. Commit `{}`{}. {} ({}), {} evaluations of "
                                "{} seeds x {} agent steps; objective `{}`{}.\n\n",
-                               spec.study.name, spec.study.path, ppo::source_commit(),
-                               ppo::source_dirty() ? " (with uncommitted changes)" : "", spec.algorithm,
+                               spec.study.name, spec.study.path, util::source_commit(),
+                               util::source_dirty() ? " (with uncommitted changes)" : "", spec.algorithm,
                                spec.algorithm == "random" ? "uniform in the unit box" : "NLopt", trials.size(),
                                spec.study.seeds.size(), spec.study.budget, spec.objective,
                                spec.objective == "auc" ? "" : fmt::format(" (final - {} x drop from peak)", spec.drop_weight));
@@ -463,7 +463,7 @@ int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& l
                     best_it->index, best_it->objective, spec.fresh_seeds.size(), pct, bm.point, bm.lo, bm.hi, am.point,
                     am.lo, am.hi, pi.point, pi.lo, pi.hi);
   for (const auto& p : spec.params) md += fmt::format("\n![{0}](param_{0}.png)\n", p.key);
-  env::write_file_atomic(out + "/tune.md", md);
+  util::write_file_atomic(out + "/tune.md", md);
   log << fmt::format("tune: fresh seeds: best {:.1f} [{:.1f}, {:.1f}] vs base {:.1f} [{:.1f}, {:.1f}], P(best > base) "
                      "{:.2f}; wrote {}/best.yaml and tune.md\n",
                      bm.point, bm.lo, bm.hi, am.point, am.lo, am.hi, pi.point, out);

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "env/core/numpy_rng.h"
 
 namespace kerb::env {
@@ -236,10 +236,10 @@ Track track_from_json(const std::string& text, const std::string& source) {
   return t;
 }
 
-Track load_track_file(const std::string& path) { return track_from_json(read_file(path), path); }
+Track load_track_file(const std::string& path) { return track_from_json(util::read_file(path), path); }
 
 void save_track_file(const Track& t, const std::string& path, std::int64_t seed) {
-  write_file_atomic(path, track_to_json(t, seed) + "\n");
+  util::write_file_atomic(path, track_to_json(t, seed) + "\n");
 }
 
 }  // namespace kerb::env

@@ -24,7 +24,7 @@
 #include "env/core/video.h"
 #include <opencv2/highgui.hpp>
 #include <cstdlib>
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "env/carracing/pure_pursuit.h"
 
 namespace ke = kerb::env;
@@ -44,7 +44,7 @@ Script read_script(const std::string& path, bool discrete) {
   if (!f) throw std::runtime_error("cannot open actions file '" + path + "'");
   std::string line;
   if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file; expected a header line");
-  const auto header = ke::split_csv_line(line);
+  const auto header = kerb::util::split_csv_line(line);
   const std::vector<std::string> want = discrete ? std::vector<std::string>{"action"}
                                                  : std::vector<std::string>{"steer", "gas", "brake"};
   if (header != want)
@@ -55,7 +55,7 @@ Script read_script(const std::string& path, bool discrete) {
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const auto cells = ke::split_csv_line(line);
+    const auto cells = kerb::util::split_csv_line(line);
     if (cells.size() != want.size())
       throw std::runtime_error(fmt::format("{}:{}: expected {} values, got {}", path, lineno, want.size(), cells.size()));
     try {
@@ -90,7 +90,7 @@ void write_png_rgb(const std::string& path, const cv::Mat& rgb) {
 std::set<int> parse_steps(const std::string& list) {
   std::set<int> out;
   if (list.empty()) return out;
-  for (const auto& cell : ke::split_csv_line(list)) {
+  for (const auto& cell : kerb::util::split_csv_line(list)) {
     try {
       out.insert(std::stoi(cell));
     } catch (const std::exception&) {
@@ -143,7 +143,7 @@ int cmd_replay(std::uint64_t seed, const std::string& actions, bool discrete, co
       break;
     }
   }
-  ke::write_file_atomic(out_path, csv);
+  kerb::util::write_file_atomic(out_path, csv);
   std::cerr << fmt::format("wrote {} steps to {} (return {:.4f}, {} of {} tiles)\n", i, out_path, total,
                            env.tile_visited_count(), env.track().size());
   return 0;

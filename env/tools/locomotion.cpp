@@ -18,7 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "env/core/vector_env.h"
 #include "env/core/video.h"
 #include "env/mujoco/locomotion.h"
@@ -40,7 +40,7 @@ std::vector<std::vector<double>> read_actions(const std::string& path, int width
   if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file; expected a header line a0,a1,...");
   std::string want;
   for (int i = 0; i < width; ++i) want += (i ? ",a" : "a") + std::to_string(i);
-  const auto header = ke::split_csv_line(line);
+  const auto header = kerb::util::split_csv_line(line);
   std::string got;
   for (std::size_t i = 0; i < header.size(); ++i) got += (i ? "," : "") + header[i];
   if (got != want)
@@ -50,7 +50,7 @@ std::vector<std::vector<double>> read_actions(const std::string& path, int width
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const auto cells = ke::split_csv_line(line);
+    const auto cells = kerb::util::split_csv_line(line);
     if (static_cast<int>(cells.size()) != width)
       throw std::runtime_error(fmt::format("{}:{}: expected {} values, got {}", path, lineno, width, cells.size()));
     std::vector<double> row(width);
@@ -102,7 +102,7 @@ int cmd_replay(const ke::LocomotionConfig& cfg, std::uint64_t seed, const std::s
     text += "}\n";
     if (r.terminated || r.truncated) break;
   }
-  ke::write_file_atomic(out, text);
+  kerb::util::write_file_atomic(out, text);
   return 0;
 }
 

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "ppo/actor_critic.h"
 #include "ppo/evaluate.h"
 #include "ppo/trainer.h"
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     j["lengths"] = r.lengths;
     const std::string text = j.dump(2) + "\n";
     std::cout << text;
-    if (!out.empty()) kerb::env::write_file_atomic(out, text);
+    if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << fmt::format("ppo-eval: {:.2f} +- {:.2f} over {} episodes", r.mean(), r.std(), r.returns.size());
     if (cfg.env == "carracing") std::cerr << fmt::format(", lap finished {:.0f}%", 100 * r.lap_rate());
     std::cerr << "\n";

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "ppo/nn/eigen.h"
+#include "util/eigen.h"
 #include <omp.h>
 
 namespace kerb::nn {

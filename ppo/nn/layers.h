@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ppo/nn/eigen.h"
+#include "util/eigen.h"
 
 namespace kerb::nn {
 

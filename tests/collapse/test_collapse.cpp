@@ -35,9 +35,9 @@
 
 #include <fmt/format.h>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "ppo/config.h"
-#include "ppo/csv_table.h"
+#include "util/csv_table.h"
 #include "ppo/trainer.h"
 #include "studies/metrics.h"
 #include "studies/report.h"
@@ -162,10 +162,10 @@ TEST(Golden, AdamPpoSeed1ReproducesTheStoredCurve) {
   ASSERT_FALSE(o.curve.values.empty()) << o.what;
   if (std::getenv("KERB_REGENERATE_GOLDEN")) {
     std::string text = "# build: " + build + "\n# " + command({}, 1) + "\nstep,mean\n";
-    const auto ev = ppo::read_csv_table(o.dir + "/eval.csv");
+    const auto ev = util::read_csv_table(o.dir + "/eval.csv");
     for (std::size_t i = 0; i < ev.rows.size(); ++i)
       text += fmt::format("{:.0f},{:.4f}\n", ev.col("step")[i], ev.col("mean")[i]);
-    env::write_file_atomic(golden, text);  // then compared like any other run below
+    util::write_file_atomic(golden, text);  // then compared like any other run below
   }
   std::ifstream f(golden);
   ASSERT_TRUE(f) << "no golden curve at " << golden << "; make it with KERB_REGENERATE_GOLDEN=1";
@@ -219,7 +219,7 @@ TEST(Mechanism, DefaultAdamStepsOutgrowTheLearningRateWhereEqualBetasCannot) {
     cfg.lr_schedule = "constant";
     cfg.optimizer = "adam_ppo";
     EXPECT_EQ(ppo::Trainer(cfg, dir, ppo::RunInfo{command(sets, 1)}).run(false), 0);
-    const auto t = ppo::read_csv_table(dir + "/updates.csv");
+    const auto t = util::read_csv_table(dir + "/updates.csv");
     const auto steps = t.col("max_step_over_lr");
     if (changes) *changes = t.col("weight_change");
     fs::remove_all(dir);

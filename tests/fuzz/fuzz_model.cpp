@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "fuzz_check.h"
 #include "ppo/config.h"
 #include "ppo/evaluate.h"
@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   kerb::ppo::PpoConfig cfg = kerb::ppo::defaults_for("pendulum");
   cfg.norm_obs = size > 0 && (data[0] & 1);
   const std::string body(reinterpret_cast<const char*>(data) + (size > 0), size - (size > 0));
-  kerb::env::write_file_atomic(dir + "/model.bin", body);
+  kerb::util::write_file_atomic(dir + "/model.bin", body);
   try {
     const kerb::ppo::Policy p = kerb::ppo::load_policy(dir, cfg);
     const kerb::ppo::EvalResult e = kerb::ppo::evaluate(*p.model, cfg, 1, 7, "", false, 0, p.norm.get());

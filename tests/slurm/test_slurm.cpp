@@ -20,7 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "studies/runner.h"
 #include "studies/slurm.h"
 #include "studies/slurm_backend.h"
@@ -63,7 +63,7 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 StudySpec write_and_load(const fs::path& file, const std::string& text) {
-  kerb::env::write_file_atomic(file.string(), text);
+  kerb::util::write_file_atomic(file.string(), text);
   return load_study(file.string());
 }
 
@@ -87,7 +87,7 @@ bool wait_until(const std::function<bool()>& ok, int seconds) {
 
 void expect_same_run(const fs::path& a, const fs::path& b) {
   for (const char* f : {"eval.csv", "episodes.csv", "model.bin"})
-    EXPECT_EQ(kerb::env::read_file((a / f).string()), kerb::env::read_file((b / f).string())) << a / f << " vs " << b / f;
+    EXPECT_EQ(kerb::util::read_file((a / f).string()), kerb::util::read_file((b / f).string())) << a / f << " vs " << b / f;
 }
 
 int count_events(const fs::path& dir, const std::string& event) {
@@ -164,7 +164,7 @@ TEST(Slurm, CancelledAndRequeuedTasksResumeFromTheirCheckpoints) {
   EXPECT_NE(log.str().find("start adam-s2 (resume)"), std::string::npos) << log.str();
   for (const auto& r : {r1, r2}) {
     EXPECT_EQ(count_events(r, "start"), 2) << r;
-    EXPECT_NE(kerb::env::read_file((r / "log.txt").string()).find("resumed"), std::string::npos) << r;
+    EXPECT_NE(kerb::util::read_file((r / "log.txt").string()).find("resumed"), std::string::npos) << r;
   }
   const fs::path local = local_twin(dir, budget, 2);
   expect_same_run(r1, local / "runs/adam-s1");
@@ -205,7 +205,7 @@ TEST(Slurm, AFailingTaskIsRecordedWithItsExitCodeAndLogTail) {
   REQUIRE_SLURM();
   const fs::path dir = fresh_dir("fail");
   const std::string wrapper = (dir / "ppo-train-wrapper").string();
-  kerb::env::write_file_atomic(wrapper, std::string("#!/bin/sh\ncase \"$*\" in *runs/bad-*) echo 'deliberate failure' "
+  kerb::util::write_file_atomic(wrapper, std::string("#!/bin/sh\ncase \"$*\" in *runs/bad-*) echo 'deliberate failure' "
                                                     ">&2; exit 9;; esac\nexec ") +
                                             KERB_PPO_TRAIN_BIN + " \"$@\"\n");
   fs::permissions(wrapper, fs::perms::owner_all);
@@ -218,7 +218,7 @@ TEST(Slurm, AFailingTaskIsRecordedWithItsExitCodeAndLogTail) {
   EXPECT_NE(log.str().find("FAILED bad-s1: exit code 9: deliberate failure"), std::string::npos) << log.str();
   EXPECT_EQ(count_events(dir / "out/runs/bad-s1", "start"), 2);  // retried up to max_attempts
   EXPECT_TRUE(fs::exists(dir / "out/runs/adam-s1/result.json"));
-  const auto m = nlohmann::json::parse(kerb::env::read_file((dir / "out/manifest.json").string()));
+  const auto m = nlohmann::json::parse(kerb::util::read_file((dir / "out/manifest.json").string()));
   EXPECT_EQ(m["runs"]["bad-s1"]["status"], "failed");
   // A rerun does not submit a run that is out of attempts.
   log.str("");
@@ -251,8 +251,8 @@ TEST(Slurm, NoSbatchOrNoControllerIsAClearErrorAndWritesNothing) {
   const fs::path bin = dir / "bin-down";
   fs::create_directories(bin);
   for (const char* tool : {"sbatch", "squeue"})
-    kerb::env::write_file_atomic((bin / tool).string(), "#!/bin/sh\necho 'slurm 22.05.8'\n");
-  kerb::env::write_file_atomic((bin / "scontrol").string(),
+    kerb::util::write_file_atomic((bin / tool).string(), "#!/bin/sh\necho 'slurm 22.05.8'\n");
+  kerb::util::write_file_atomic((bin / "scontrol").string(),
                                "#!/bin/sh\n[ \"$1\" = --version ] && { echo 'slurm 22.05.8'; exit 0; }\n"
                                "echo 'Slurmctld(primary) at vm is DOWN'; exit 1\n");
   for (const char* tool : {"sbatch", "squeue", "scontrol"}) fs::permissions(bin / tool, fs::perms::owner_all);
@@ -315,12 +315,12 @@ TEST(Slurm, TuneSendsEachPointAsAnArrayAndResumesFromTrials) {
            backend + "\nout: " + (dir / backend).string() + "\n";
   };
   for (const char* b : {"slurm", "local"}) {
-    kerb::env::write_file_atomic((dir / (std::string(b) + ".yaml")).string(), text(b));
+    kerb::util::write_file_atomic((dir / (std::string(b) + ".yaml")).string(), text(b));
     std::ostringstream log;
     ASSERT_EQ(run_tune(load_tune((dir / (std::string(b) + ".yaml")).string()), KERB_PPO_TRAIN_BIN, log, KERB_STUDY_BIN), 0)
         << log.str();
   }
-  EXPECT_EQ(kerb::env::read_file((dir / "slurm/trials.csv").string()), kerb::env::read_file((dir / "local/trials.csv").string()));
+  EXPECT_EQ(kerb::util::read_file((dir / "slurm/trials.csv").string()), kerb::util::read_file((dir / "local/trials.csv").string()));
   EXPECT_TRUE(fs::exists(dir / "slurm/trials/trial-000/slurm"));
   const auto lists = [&] {
     std::size_t n = 0;

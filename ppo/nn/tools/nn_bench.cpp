@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include "ppo/nn/eigen.h"
+#include "util/eigen.h"
 #include <omp.h>
 #include <fmt/format.h>
 

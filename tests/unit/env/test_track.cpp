@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "env/core/numpy_rng.h"
 #include "env/carracing/track.h"
 #include "vectors.h"

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ppo/distributions.h"
+#include "ppo/policy.h"
 #include "ppo/gae.h"
 
 using namespace kerb::ppo;

@@ -1,5 +1,7 @@
-// PPO's loss: its gradient is zero where the clip is active, and the whole loss's gradient through
-// the actor-critic matches finite differences.
+// PPO's loss: its gradient is zero where the clip is active, its derivatives in the network's
+// outputs match finite differences in double precision for every head (with the harness and the
+// tolerance the layers are checked at), and the whole loss's gradient through the actor-critic
+// matches float finite differences.
 #include <cmath>
 #include <random>
 
@@ -8,6 +10,7 @@
 #include "env/pendulum/pendulum.h"
 #include "ppo/actor_critic.h"
 #include "ppo/loss.h"
+#include "../nn/gradient_check.h"
 
 using namespace kerb::ppo;
 
@@ -45,7 +48,7 @@ Batch make_batch(ActorCritic& m, int n, double offset, std::uint64_t seed) {
   m.forward(false);
   for (int i = 0; i < n; ++i) {
     b.act[i] = m.policy_out()(i, 0) + 0.5f * nd(gen);
-    b.logp[i] = static_cast<float>(policy_log_prob(m, m.policy_out().row(i).data(), &b.act[i]) + offset);
+    b.logp[i] = static_cast<float>(m.head().log_prob(m.policy_out().row(i).data(), m.log_std().data(), &b.act[i]) + offset);
     b.adv[i] = nd(gen);
     b.val[i] = m.values()(i, 0) + 0.01f * nd(gen);
     b.ret[i] = b.val[i] + nd(gen);
@@ -76,6 +79,70 @@ TEST(PpoLoss, GradientIsZeroWhereTheClipIsActive) {
   gsum = 0;
   for (float g : m.grads()) gsum += std::abs(g);
   EXPECT_GT(gsum, 1e-3);
+}
+
+namespace {
+
+kerb::env::EnvSpec head_spec(int continuous_dims, int discrete_actions) {
+  kerb::env::EnvSpec s;
+  s.name = "test";
+  s.obs_shape = {1};
+  s.action_dim = continuous_dims;
+  s.num_actions = discrete_actions;
+  s.action_low.assign(continuous_dims, -1.f);
+  s.action_high.assign(continuous_dims, 1.f);
+  return s;
+}
+
+// The derivatives of head_loss<double> in the policy rows, the values and the log std against
+// central differences, on a minibatch where some ratios sit outside the clip range, some values
+// outside the value clip, and the entropy bonus is on.
+kerb::test::GradCheck check_head_loss(const PolicyHead& head, bool clip_value, std::uint64_t seed) {
+  const int B = 24, A = head.dim(), aw = head.action_width();
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> nd;
+  std::vector<double> pi(static_cast<std::size_t>(B) * A), v(B), log_std(head.discrete() ? 0 : A);
+  for (double& x : pi) x = nd(gen);
+  for (double& x : v) x = nd(gen);
+  for (double& x : log_std) x = -0.5 + 0.3 * nd(gen);
+  std::vector<float> act(static_cast<std::size_t>(B) * aw), logp(B), adv(B), ret(B), old_v(B);
+  for (int b = 0; b < B; ++b) {
+    for (int j = 0; j < aw; ++j)
+      act[b * aw + j] = head.discrete() ? static_cast<float>(gen() % A) : static_cast<float>(pi[b * A + j] + 0.7 * nd(gen));
+    // Old log-probs up to +-0.5 away from the current ones: ratios from e^-0.5 to e^0.5 straddle the clip.
+    logp[b] = static_cast<float>(head.log_prob(pi.data() + b * A, log_std.data(), act.data() + b * aw) + 0.5 * nd(gen));
+    adv[b] = static_cast<float>(nd(gen));
+    old_v[b] = static_cast<float>(v[b] + 0.4 * nd(gen));  // |V - V_old| beyond 0.2 for many samples
+    ret[b] = static_cast<float>(v[b] + nd(gen));
+  }
+  const Minibatch mb{B, nullptr, act.data(), logp.data(), adv.data(), ret.data(), old_v.data()};
+  const LossConfig lc{0.2, 0.5, 0.05, clip_value};
+  const double inv_b = 1.0 / B;
+  std::vector<double> dpi(pi.size()), dv(B), dls(log_std.size(), 0.0);
+  head_loss<double>(head, pi.data(), v.data(), log_std.data(), mb, lc, inv_b, 1.0, dpi.data(), dv.data(), dls.data());
+  auto loss = [&] {
+    return head_loss<double>(head, pi.data(), v.data(), log_std.data(), mb, lc, inv_b, 1.0, nullptr, nullptr, nullptr).loss;
+  };
+  kerb::test::FiniteDifferences fd(true);  // the clips and the min are kinks
+  for (std::size_t i = 0; i < pi.size(); ++i) fd.compare(dpi[i], pi[i], loss);
+  for (std::size_t i = 0; i < v.size(); ++i) fd.compare(dv[i], v[i], loss);
+  for (std::size_t i = 0; i < log_std.size(); ++i) fd.compare(dls[i], log_std[i], loss);
+  return fd.result();
+}
+
+}  // namespace
+
+TEST(PpoLoss, HeadGradientsMatchFiniteDifferencesInDouble) {
+  const PolicyHead heads[] = {PolicyHead(head_spec(0, 5), "gaussian"), PolicyHead(head_spec(3, 0), "gaussian"),
+                              PolicyHead(head_spec(2, 0), "tanh_gaussian")};
+  for (const PolicyHead& head : heads) {
+    for (bool clip_value : {true, false}) {
+      const kerb::test::GradCheck r = check_head_loss(head, clip_value, 7 + head.dim());
+      const int total = 24 * head.dim() + 24 + (head.discrete() ? 0 : head.dim());
+      EXPECT_LT(r.max_rel_error, 1e-5) << "head dim " << head.dim() << " clip_value " << clip_value;
+      EXPECT_GT(r.checked, total * 3 / 4) << "head dim " << head.dim() << " skipped " << r.skipped;
+    }
+  }
 }
 
 TEST(PpoLoss, WholeLossGradientMatchesFiniteDifferences) {

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ppo/csv_table.h"
+#include "util/csv_table.h"
 #include "ppo/evaluate.h"
 #include "ppo/trainer.h"
 
@@ -167,7 +167,7 @@ TEST(Training, SlipperyAntResumesAcrossAFrictionChangeAndLogsPlasticity) {
   EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));
   EXPECT_EQ(read(a / "eval.csv"), read(b / "eval.csv"));
 
-  const CsvTable t = read_csv_table((a / "updates.csv").string());
+  const kerb::util::CsvTable t = kerb::util::read_csv_table((a / "updates.csv").string());
   for (const char* col : {"dead_frac", "approx_rank", "effective_rank", "weight_change", "abs_w_pi1", "abs_w_pi3", "abs_w_v3"})
     ASSERT_GE(t.column(col), 0) << col;
   ASSERT_EQ(t.rows.size(), 4u);

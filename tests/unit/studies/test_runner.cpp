@@ -18,7 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "studies/binned.h"
 #include "studies/report.h"
 #include "studies/runner.h"
@@ -44,11 +44,11 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 StudySpec write_and_load(const fs::path& dir, const std::string& text) {
-  kerb::env::write_file_atomic((dir / "tiny.yaml").string(), text);
+  kerb::util::write_file_atomic((dir / "tiny.yaml").string(), text);
   return load_study((dir / "tiny.yaml").string());
 }
 
-nlohmann::json manifest(const StudySpec& s) { return nlohmann::json::parse(kerb::env::read_file(s.out + "/manifest.json")); }
+nlohmann::json manifest(const StudySpec& s) { return nlohmann::json::parse(kerb::util::read_file(s.out + "/manifest.json")); }
 
 }  // namespace
 
@@ -56,7 +56,7 @@ TEST(StudyRunner, FailedRunIsRecordedAndTheStudyGoesOn) {
   const fs::path dir = fresh_dir("fail");
   // A wrapper that breaks the runs of config "bad" and passes the rest to the real ppo-train.
   const std::string wrapper = (dir / "ppo-train-wrapper").string();
-  kerb::env::write_file_atomic(wrapper, std::string("#!/bin/sh\ncase \"$*\" in *runs/bad-*) echo 'deliberate failure' "
+  kerb::util::write_file_atomic(wrapper, std::string("#!/bin/sh\ncase \"$*\" in *runs/bad-*) echo 'deliberate failure' "
                                                     ">&2; exit 9;; esac\nexec ") +
                                             KERB_PPO_TRAIN_BIN + " \"$@\"\n");
   fs::permissions(wrapper, fs::perms::owner_all);
@@ -98,7 +98,7 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
   int st = 0;
   ::waitpid(pid, &st, 0);
   ASSERT_TRUE(WIFSIGNALED(st));
-  const std::string result_before = kerb::env::read_file(first);
+  const std::string result_before = kerb::util::read_file(first);
   const auto mtime_before = fs::last_write_time(first);
   ASSERT_NO_THROW(manifest(s));  // written atomically: never half a file
 
@@ -108,7 +108,7 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
   // The orphaned ppo-train got SIGTERM from the kernel; give it a moment to go.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(run_study(s, opt, log), 0) << log.str();
-  EXPECT_EQ(kerb::env::read_file(first), result_before);
+  EXPECT_EQ(kerb::util::read_file(first), result_before);
   EXPECT_EQ(fs::last_write_time(first), mtime_before);
   EXPECT_EQ(log.str().find("start adam-s1"), std::string::npos) << log.str();
   EXPECT_NE(log.str().find("start adam-s2 (resume)"), std::string::npos) << log.str();
@@ -170,7 +170,7 @@ TEST(StudyReport, BinnedTrainingCurvesDiagnosticsAndPairwiseComparisons) {
   }
   ASSERT_GT(n, 0);
   EXPECT_NEAR(r0.train_binned[0], sum / n, 1e-3);
-  const std::string md = kerb::env::read_file(s.out + "/summary.md");
+  const std::string md = kerb::util::read_file(s.out + "/summary.md");
   for (const char* part : {"## Training-episode returns per 4096 steps", "## Plasticity diagnostics",
                            "### P(improvement) between configs", "| adam | - |", "diag_dead_frac.png"})
     EXPECT_NE(md.find(part), std::string::npos) << part;

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 #include "ppo/config.h"
 #include "studies/tune.h"
 
@@ -104,7 +104,7 @@ TEST(TuneSearch, ResumesFromTrialsCsvWithoutReevaluating) {
            cache,
            [&](const Trial& t) {
              all.push_back(t);
-             kerb::env::write_file_atomic(csv, trials_csv(params, seeds, all));
+             kerb::util::write_file_atomic(csv, trials_csv(params, seeds, all));
            });
     return all;
   };
@@ -182,14 +182,14 @@ threads: 1
 collapse: {threshold: -1300, floor: -1500}
 bootstrap: {reps: 200}
 out: )") + (dir / "out").string() + "\n";
-  kerb::env::write_file_atomic((dir / "t.yaml").string(), text);
+  kerb::util::write_file_atomic((dir / "t.yaml").string(), text);
   std::ostringstream log;
   ASSERT_EQ(run_tune(load_tune((dir / "t.yaml").string()), KERB_PPO_TRAIN_BIN, log), 0) << log.str();
   const auto trials = read_trials_csv((dir / "out/trials.csv").string(), load_tune((dir / "t.yaml").string()).params);
   EXPECT_EQ(trials.size(), 3u);
   for (const char* f : {"best.yaml", "tune.md", "objective.png", "param_lr.png", "final/summary.md"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
-  const std::string best = kerb::env::read_file((dir / "out/best.yaml").string());
+  const std::string best = kerb::util::read_file((dir / "out/best.yaml").string());
   EXPECT_EQ(best.find("beta1:"), best.rfind("beta1:")) << best;  // the tuned value replaces the base's
   kerb::ppo::PpoConfig cfg = kerb::ppo::defaults_for("pendulum");
   EXPECT_NO_THROW(kerb::ppo::apply_yaml_file(cfg, (dir / "out/best.yaml").string()));

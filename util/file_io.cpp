@@ -1,4 +1,4 @@
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -8,7 +8,7 @@
 
 #include <zlib.h>
 
-namespace kerb::env {
+namespace kerb::util {
 
 void write_file_atomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
@@ -65,4 +65,4 @@ std::string read_file_or_gz(const std::string& path) {
   return out;
 }
 
-}  // namespace kerb::env
+}  // namespace kerb::util

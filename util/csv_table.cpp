@@ -1,12 +1,12 @@
-#include "ppo/csv_table.h"
+#include "util/csv_table.h"
 
-#include "env/core/file_io.h"
+#include "util/file_io.h"
 
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-namespace kerb::ppo {
+namespace kerb::util {
 
 int CsvTable::column(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
@@ -24,7 +24,7 @@ std::vector<double> CsvTable::col(const std::string& name) const {
 }
 
 CsvTable read_csv_table(const std::string& path) {
-  std::istringstream f(env::read_file_or_gz(path));
+  std::istringstream f(util::read_file_or_gz(path));
   CsvTable t;
   std::string line;
   if (!std::getline(f, line)) return t;
@@ -56,4 +56,4 @@ CsvTable read_csv_table(const std::string& path) {
   return t;
 }
 
-}  // namespace kerb::ppo
+}  // namespace kerb::util

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace kerb {
+namespace kerb::util {
 
 inline constexpr std::uint64_t kFnvOffset = 1469598103934665603ull;
 
@@ -14,4 +14,4 @@ inline std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = kF
   return h;
 }
 
-}  // namespace kerb
+}  // namespace kerb::util

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace kerb::env {
+namespace kerb::util {
 
 void write_file_atomic(const std::string& path, const std::string& content);
 std::string read_file(const std::string& path);
@@ -15,4 +15,4 @@ std::string read_file_or_gz(const std::string& path);
 // One line of a CSV file, split at commas, each cell stripped of spaces and a trailing \r.
 std::vector<std::string> split_csv_line(const std::string& line);
 
-}  // namespace kerb::env
+}  // namespace kerb::util

@@ -1,6 +1,6 @@
-#include "ppo/provenance.h"
+#include "util/provenance.h"
 
-#include "ppo/nn/eigen.h"
+#include "util/eigen.h"
 #include <box2d/b2_common.h>
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
@@ -8,7 +8,7 @@
 
 #include "kerb_build_info.h"  // generated at build time by cmake/KerbBuildInfo.cmake
 
-namespace kerb::ppo {
+namespace kerb::util {
 
 std::string source_commit() { return KERB_BUILD_COMMIT; }
 
@@ -20,4 +20,4 @@ std::string versions_json() {
                      b2_version.minor, b2_version.revision, mj_versionString(), __VERSION__);
 }
 
-}  // namespace kerb::ppo
+}  // namespace kerb::util

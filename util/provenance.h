@@ -3,7 +3,7 @@
 // versions of the libraries and compiler that built it. Written beside every run and study.
 #include <string>
 
-namespace kerb::ppo {
+namespace kerb::util {
 
 // Recorded when the binary was built (not when it runs): a study that keeps running while the
 // tree moves on still names the code that made its results.
@@ -12,4 +12,4 @@ bool source_dirty();          // tracked files differed from that commit at buil
 // {"eigen": "3.4.0", "opencv": "4.6.0", "box2d": "2.4.1", "compiler": "..."} as a JSON object.
 std::string versions_json();
 
-}  // namespace kerb::ppo
+}  // namespace kerb::util

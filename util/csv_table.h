@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace kerb::ppo {
+namespace kerb::util {
 
 struct CsvTable {
   std::vector<std::string> header;
@@ -16,4 +16,4 @@ struct CsvTable {
 
 CsvTable read_csv_table(const std::string& path);  // or PATH.gz; a missing file is an error naming it
 
-}  // namespace kerb::ppo
+}  // namespace kerb::util

@@ -6,7 +6,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace kerb::ppo {
+namespace kerb::util {
 
 struct Series {
   std::string label;
@@ -30,4 +30,4 @@ void write_line_plot(const std::string& path, const std::string& title, const st
 void write_bar_plot(const std::string& path, const std::string& title, const std::string& ylabel,
                     const std::vector<Bar>& bars, double y_min, double y_max, int width = 900, int height = 500);
 
-}  // namespace kerb::ppo
+}  // namespace kerb::util

@@ -1,4 +1,4 @@
-#include "ppo/plot.h"
+#include "util/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace kerb::ppo {
+namespace kerb::util {
 namespace {
 
 double nice_step(double range) {
@@ -125,4 +125,4 @@ void write_bar_plot(const std::string& path, const std::string& title, const std
   save_png(path, img);
 }
 
-}  // namespace kerb::ppo
+}  // namespace kerb::util
