@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "util/binary_io.h"
-#include "util/checksum.h"
 
 namespace kerb::ppo {
 namespace {
@@ -109,25 +108,25 @@ std::string ActorCritic::describe() const {
   return s + "; " + std::to_string(params_.size()) + " parameters in all";
 }
 
+// The count, then the parameters under their own checksum.
 void ActorCritic::save(std::ostream& out) const {
   const std::uint64_t n = params_.size();
   out.write(reinterpret_cast<const char*>(&n), sizeof n);
-  out.write(reinterpret_cast<const char*>(params_.data()), static_cast<std::streamsize>(n * sizeof(float)));
-  const std::uint64_t h = util::fnv1a(params_.data(), n * sizeof(float));
-  out.write(reinterpret_cast<const char*>(&h), sizeof h);
+  util::BinaryWriter w(out);
+  w.bytes(params_.data(), n * sizeof(float));
+  w.finish("the model weights");
 }
 
 void ActorCritic::load(std::istream& in) {
-  std::uint64_t n = 0, h = 0;
+  std::uint64_t n = 0;
   if (!in.read(reinterpret_cast<char*>(&n), sizeof n)) throw std::runtime_error("model weights are truncated");
   if (n != params_.size())
     throw std::runtime_error("model weights hold " + std::to_string(n) + " parameters; this model has " +
                              std::to_string(params_.size()) + " (a different network config?)");
+  util::BinaryReader r(in, "model weights");
   std::vector<float> staged(n);
-  if (!in.read(reinterpret_cast<char*>(staged.data()), static_cast<std::streamsize>(n * sizeof(float))) ||
-      !in.read(reinterpret_cast<char*>(&h), sizeof h))
-    throw std::runtime_error("model weights are truncated");
-  if (h != util::fnv1a(staged.data(), n * sizeof(float))) throw std::runtime_error("model weights are corrupted (checksum)");
+  r.bytes(staged.data(), n * sizeof(float), "parameters");
+  r.finish();
   std::memcpy(params_.data(), staged.data(), n * sizeof(float));
 }
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "util/checksum.h"
+#include "util/binary_io.h"
 
 namespace kerb::ppo {
 
@@ -36,38 +36,32 @@ void ObsNormalizer::normalize(const float* in, float* out) const {
   }
 }
 
+// The magic, then the body (size, count, means, variances) under its own checksum.
 void ObsNormalizer::save(std::ostream& out) const {
-  std::vector<double> body;
-  body.reserve(2 + 2 * mean_.size());
-  body.push_back(static_cast<double>(mean_.size()));
-  body.push_back(count_);
-  body.insert(body.end(), mean_.begin(), mean_.end());
-  body.insert(body.end(), var_.begin(), var_.end());
-  const std::uint64_t h = util::fnv1a(body.data(), body.size() * sizeof(double));
   out.write(kMagic, sizeof kMagic);
-  out.write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size() * sizeof(double)));
-  out.write(reinterpret_cast<const char*>(&h), sizeof h);
+  util::BinaryWriter w(out);
+  w.pod(static_cast<double>(mean_.size()));
+  w.pod(count_);
+  w.bytes(mean_.data(), mean_.size() * sizeof(double));
+  w.bytes(var_.data(), var_.size() * sizeof(double));
+  w.finish("the observation normaliser");
 }
 
 void ObsNormalizer::load(std::istream& in) {
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
     throw std::runtime_error("observation normaliser missing (the run was trained with norm_obs)");
-  std::vector<double> body(2 + 2 * mean_.size());
-  std::uint64_t h = 0;
-  if (!in.read(reinterpret_cast<char*>(body.data()), 2 * sizeof(double)))
-    throw std::runtime_error("observation normaliser is truncated");
-  if (body[0] != static_cast<double>(mean_.size()))
-    throw std::runtime_error("observation normaliser has " + std::to_string(static_cast<long>(body[0])) +
+  util::BinaryReader r(in, "observation normaliser");
+  const auto size = r.pod<double>("size");
+  if (size != static_cast<double>(mean_.size()))
+    throw std::runtime_error("observation normaliser has " + std::to_string(static_cast<long>(size)) +
                              " features; the env has " + std::to_string(mean_.size()));
-  if (!in.read(reinterpret_cast<char*>(body.data() + 2), static_cast<std::streamsize>(2 * mean_.size() * sizeof(double))) ||
-      !in.read(reinterpret_cast<char*>(&h), sizeof h))
-    throw std::runtime_error("observation normaliser is truncated");
-  if (h != util::fnv1a(body.data(), body.size() * sizeof(double)))
-    throw std::runtime_error("observation normaliser is corrupted (checksum)");
-  count_ = body[1];
-  std::copy(body.begin() + 2, body.begin() + 2 + static_cast<std::ptrdiff_t>(mean_.size()), mean_.begin());
-  std::copy(body.begin() + 2 + static_cast<std::ptrdiff_t>(mean_.size()), body.end(), var_.begin());
+  const auto count = r.pod<double>("count");
+  std::vector<double> mean(mean_.size()), var(var_.size());
+  r.bytes(mean.data(), mean.size() * sizeof(double), "means");
+  r.bytes(var.data(), var.size() * sizeof(double), "variances");
+  r.finish();
+  count_ = count, mean_ = std::move(mean), var_ = std::move(var);
 }
 
 }  // namespace kerb::ppo

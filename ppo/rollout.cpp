@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "ppo/evaluate.h"
+#include "util/binary_io.h"
 
 namespace kerb::ppo {
 
@@ -126,17 +127,15 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
 }
 
 void RolloutCollector::save_reward_scaling(std::ostream& out) const {
-  auto put = [&](double v) { out.write(reinterpret_cast<const char*>(&v), sizeof v); };
-  put(ret_std_.mean), put(ret_std_.var), put(ret_std_.count);
-  for (double d : disc_ret_) put(d);
+  util::BinaryWriter w(out);
+  w.pod(ret_std_.mean), w.pod(ret_std_.var), w.pod(ret_std_.count);
+  w.bytes(disc_ret_.data(), disc_ret_.size() * sizeof(double));
 }
 
 void RolloutCollector::load_reward_scaling(std::istream& in) {
-  auto get = [&](double& v) {
-    if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) throw std::runtime_error("truncated (reward scaling)");
-  };
-  get(ret_std_.mean), get(ret_std_.var), get(ret_std_.count);
-  for (double& d : disc_ret_) get(d);
+  util::BinaryReader r(in, "reward scaling");
+  r.get(ret_std_.mean, "running variance"), r.get(ret_std_.var, "running variance"), r.get(ret_std_.count, "running variance");
+  r.bytes(disc_ret_.data(), disc_ret_.size() * sizeof(double), "discounted returns");
 }
 
 void RolloutCollector::save_normaliser(std::ostream& out) const {

@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "util/csv_table.h"
 #include "util/file_io.h"
 #include "util/provenance.h"
 #include "studies/report.h"
@@ -39,27 +40,14 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
-// Only the last row is parsed (the progress lines poll every run's log): its columns 2 and 3 are
-// step and time_s in every updates.csv Kerb has written.
+// Only the last row is parsed: the progress lines poll every run's updates.csv.
 std::pair<long, double> last_update(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(dir + "/updates.csv", ec) && !fs::exists(dir + "/updates.csv.gz", ec)) return {0, 0};
-  std::string text;
   try {
-    text = util::read_file_or_gz(dir + "/updates.csv");
-  } catch (const std::exception&) {
-    return {0, 0};
-  }
-  while (!text.empty() && text.back() == '\n') text.pop_back();
-  const auto nl = text.rfind('\n');
-  if (nl == std::string::npos) return {0, 0};
-  std::stringstream row(text.substr(nl + 1));
-  std::string update, step, time_s;
-  std::getline(row, update, ',');
-  std::getline(row, step, ',');
-  std::getline(row, time_s, ',');
-  try {
-    return {std::stol(step), std::stod(time_s)};
+    const util::CsvTable t = util::read_csv_tail(dir + "/updates.csv", 1);
+    if (t.rows.empty()) return {0, 0};
+    return {static_cast<long>(t.col("step").back()), t.col("time_s").back()};
   } catch (const std::exception&) {
     return {0, 0};
   }
@@ -124,15 +112,15 @@ DirLock::~DirLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-int lock_directory(const std::string& out) {
+DirLock lock_directory(const std::string& out) {
   fs::create_directories(out);
   const int fd = ::open((out + "/.study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot open lock file in '" + out + "': " + std::strerror(errno));
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
-    return -1;
+    return DirLock();
   }
-  return fd;
+  return DirLock(fd);
 }
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log_path, bool passive_omp) {
@@ -219,7 +207,7 @@ std::vector<RunState> scan_runs(const StudySpec& spec) {
 }
 
 PreparedStudy prepare_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
-  DirLock lock(lock_directory(spec.out));
+  DirLock lock = lock_directory(spec.out);
   if (!lock.held())
     throw std::runtime_error("another `study run` is working in '" + spec.out + "'; wait for it or stop it first");
   fs::create_directories(spec.out + "/runs");
@@ -270,70 +258,87 @@ PreparedStudy prepare_study(const StudySpec& spec, const RunOptions& opt, std::o
 }
 
 
-int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
-  if (!fs::exists(opt.ppo_train))
-    throw std::invalid_argument("ppo-train not found at '" + opt.ppo_train + "'; build it or pass --ppo-train PATH");
-  if (spec.backend == "slurm") return run_study_slurm(spec, opt, log);
-  PreparedStudy prep = prepare_study(spec, opt, log);
-  const std::vector<RunState>& states = prep.states;
-  Manifest& m = prep.m;
-  auto save = [&] {
-    m.updated = now_utc();
-    save_manifest(manifest_path(spec), m);
-  };
+namespace {
 
-  // Seed-major order: every config gets its first seed before any gets its second, so a study cut
-  // short still compares all configs.
-  std::vector<const StudyRun*> queue;
-  for (const auto seed : spec.seeds)
-    for (const auto& st : states)
-      if (st.run->seed == seed && !finished(st.status)) queue.push_back(st.run);
-  int done_before = 0;
-  for (const auto& st : states) done_before += finished(st.status);
-  log << fmt::format("study {}: {} configs x {} seeds = {} runs; {} finished, {} to run, {} at a time ({} threads "
-                     "each) -> {}\n",
-                     spec.name, spec.configs.size(), spec.seeds.size(), spec.runs.size(), done_before, queue.size(),
-                     spec.workers, spec.threads, spec.out);
+// The local backend: ppo-train processes, `workers` at a time, in seed-major order, each run's
+// start and end recorded in the manifest, with a progress line every opt.progress_every_s.
+class LocalRunner {
+ public:
+  LocalRunner(const StudySpec& spec, const RunOptions& opt, std::ostream& log, PreparedStudy& prep)
+      : spec_(spec), opt_(opt), log_(log), m_(prep.m), t0_(Clock::now()), last_progress_(t0_) {
+    // Seed-major order: every config gets its first seed before any gets its second, so a study
+    // cut short still compares all configs.
+    for (const auto seed : spec.seeds)
+      for (const auto& st : prep.states)
+        if (st.run->seed == seed && !finished(st.status)) queue_.push_back(st.run);
+    for (const auto& st : prep.states) {
+      done_before_ += finished(st.status);
+      steps_last_ += finished(st.status) ? spec.budget : st.step;
+    }
+  }
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // Runs the queue to the end, or until SIGINT/SIGTERM; returns the study's exit code.
+  int run() {
+    log_ << fmt::format("study {}: {} configs x {} seeds = {} runs; {} finished, {} to run, {} at a time ({} threads "
+                        "each) -> {}\n",
+                        spec_.name, spec_.configs.size(), spec_.seeds.size(), spec_.runs.size(), done_before_,
+                        queue_.size(), spec_.workers, spec_.threads, spec_.out);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    while (next_ < queue_.size() || !children_.empty()) {
+      while (!g_stop && next_ < queue_.size() && int(children_.size()) < spec_.workers) start(queue_[next_++]);
+      int wstatus = 0;
+      const pid_t pid = ::waitpid(-1, &wstatus, WNOHANG);
+      if (pid > 0 && children_.count(pid)) {
+        finish(pid, wstatus);
+        continue;
+      }
+      if (g_stop) return stop_all();
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      report_progress();
+    }
+    log_ << fmt::format("study {}: {}/{} runs finished, {} failed\n", spec_.name, done_before_ + finished_now_,
+                        spec_.runs.size(), failed_);
+    if (opt_.report) write_report(spec_, log_);
+    return failed_ ? 2 : 0;
+  }
+
+ private:
   struct Child {
     const StudyRun* run;
     Clock::time_point start;
     long start_step;
   };
-  std::map<pid_t, Child> children;
-  std::size_t next = 0;
-  int failed = 0, finished_now = 0;
-  const auto t0 = Clock::now();
-  auto last_progress = t0;
-  const long total_steps = long(spec.runs.size()) * spec.budget;
-  long steps_last = 0, steps_done_here = 0;  // steps seen at the last report; progress made by this command
-  for (const auto& st : states) steps_last += finished(st.status) ? spec.budget : st.step;
 
-  auto start = [&](const StudyRun* run) {
-    const std::string dir = run_dir(spec, *run);
+  void save() {
+    m_.updated = now_utc();
+    save_manifest(manifest_path(spec_), m_);
+  }
+
+  void start(const StudyRun* run) {
+    const std::string dir = run_dir(spec_, *run);
     fs::create_directories(dir);
-    const std::string yaml = ppo::to_yaml(run->cfg);
-    util::write_file_atomic(dir + "/study.yaml", yaml);
-    const std::vector<std::string> args = ppo_train_args(opt.ppo_train, dir);
+    util::write_file_atomic(dir + "/study.yaml", ppo::to_yaml(run->cfg));
+    const std::vector<std::string> args = ppo_train_args(opt_.ppo_train, dir);
     const bool resume = args[1] == "--resume";
-    auto& r = m.runs[run->id];
+    auto& r = m_.runs[run->id];
     r.status = RunStatus::kRunning;
     r.attempts += 1;
     r.started = now_utc();
     r.message.clear();
-    const pid_t pid = spawn(args, dir + "/log.txt", spec.workers > 1);
-    children[pid] = {run, Clock::now(), last_update(dir).first};
+    const pid_t pid = spawn(args, dir + "/log.txt", spec_.workers > 1);
+    children_[pid] = {run, Clock::now(), last_update(dir).first};
     save();
-    log << fmt::format("study: start {} ({}) [pid {}]\n", run->id, resume ? "resume" : "fresh", pid);
-  };
+    log_ << fmt::format("study: start {} ({}) [pid {}]\n", run->id, resume ? "resume" : "fresh", pid);
+  }
 
-  auto finish = [&](pid_t pid, int wstatus) {
-    const Child c = children.at(pid);
-    children.erase(pid);
-    const std::string dir = run_dir(spec, *c.run);
-    auto& r = m.runs[c.run->id];
+  // Records how a run's process ended: done or diverged (exit 0 or 3 with a learning curve),
+  // pending again when the study was interrupted, failed otherwise (with its log's last lines).
+  void finish(pid_t pid, int wstatus) {
+    const Child c = children_.at(pid);
+    children_.erase(pid);
+    const std::string dir = run_dir(spec_, *c.run);
+    auto& r = m_.runs[c.run->id];
     const double wall = std::chrono::duration<double>(Clock::now() - c.start).count();
     r.wall_s += wall;
     r.ended = now_utc();
@@ -342,9 +347,9 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
     if (ok && fs::exists(dir + "/eval.csv")) {
       r.status = WEXITSTATUS(wstatus) == 0 ? RunStatus::kDone : RunStatus::kDiverged;
       write_result(dir, *c.run, r.status, r.exit_code, r.wall_s, r.attempts, r.ended);
-      ++finished_now;
-      log << fmt::format("study: {} {} in {} ({}/{} finished)\n", to_string(r.status), c.run->id, fmt_duration(wall),
-                         done_before + finished_now, spec.runs.size());
+      ++finished_now_;
+      log_ << fmt::format("study: {} {} in {} ({}/{} finished)\n", to_string(r.status), c.run->id, fmt_duration(wall),
+                          done_before_ + finished_now_, spec_.runs.size());
     } else if (g_stop) {
       r.status = RunStatus::kPending;
       r.message = "interrupted";
@@ -353,59 +358,72 @@ int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
       r.message = (WIFEXITED(wstatus) ? fmt::format("exit code {}", WEXITSTATUS(wstatus))
                                       : fmt::format("killed by signal {}", WTERMSIG(wstatus))) +
                   ": " + log_tail(dir + "/log.txt", 3);
-      ++failed;
-      log << fmt::format("study: FAILED {}: {} (log: {}/log.txt)\n", c.run->id, r.message, dir);
+      ++failed_;
+      log_ << fmt::format("study: FAILED {}: {} (log: {}/log.txt)\n", c.run->id, r.message, dir);
     }
     save();
-  };
-
-  while (next < queue.size() || !children.empty()) {
-    while (!g_stop && next < queue.size() && int(children.size()) < spec.workers) start(queue[next++]);
-    int wstatus = 0;
-    const pid_t pid = ::waitpid(-1, &wstatus, WNOHANG);
-    if (pid > 0 && children.count(pid)) {
-      finish(pid, wstatus);
-      continue;
-    }
-    if (g_stop) {
-      for (const auto& [p, c] : children) ::kill(p, SIGTERM);
-      while (!children.empty()) {
-        const pid_t p = ::waitpid(-1, &wstatus, 0);
-        if (p > 0 && children.count(p)) finish(p, wstatus);
-        else if (p < 0) break;
-      }
-      log << "study: interrupted; rerun the same command to continue from the checkpoints\n";
-      return 130;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_progress).count() >= opt.progress_every_s) {
-      last_progress = now;
-      long steps = 0;
-      for (const auto& st : scan_runs(spec)) steps += finished(st.status) ? spec.budget : st.step;
-      // A resumed run first rolls back to its checkpoint, so the step total can drop: count only
-      // forward progress between reports.
-      steps_done_here += std::max(0L, steps - steps_last);
-      steps_last = steps;
-      const double el = std::chrono::duration<double>(now - t0).count();
-      const double rate = steps_done_here / std::max(1e-9, el);
-      log << fmt::format("study: {}/{} runs finished, {} running, {} failed; {:.0f} agent steps/s; {:.1f}% of steps; "
-                         "ETA {}\n",
-                         done_before + finished_now, spec.runs.size(), children.size(), failed, rate,
-                         100.0 * steps / double(total_steps), fmt_duration((total_steps - steps) / rate));
-    }
   }
-  log << fmt::format("study {}: {}/{} runs finished, {} failed\n", spec.name, done_before + finished_now,
-                     spec.runs.size(), failed);
-  if (opt.report) write_report(spec, log);
-  return failed ? 2 : 0;
+
+  // SIGTERM to every run (each checkpoints and exits), then wait for them all.
+  int stop_all() {
+    for (const auto& [p, c] : children_) ::kill(p, SIGTERM);
+    int wstatus = 0;
+    while (!children_.empty()) {
+      const pid_t p = ::waitpid(-1, &wstatus, 0);
+      if (p > 0 && children_.count(p))
+        finish(p, wstatus);
+      else if (p < 0)
+        break;
+    }
+    log_ << "study: interrupted; rerun the same command to continue from the checkpoints\n";
+    return 130;
+  }
+
+  void report_progress() {
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_progress_).count() < opt_.progress_every_s) return;
+    last_progress_ = now;
+    long steps = 0;
+    for (const auto& st : scan_runs(spec_)) steps += finished(st.status) ? spec_.budget : st.step;
+    // A resumed run first rolls back to its checkpoint, so the step total can drop: count only
+    // forward progress between reports.
+    steps_done_here_ += std::max(0L, steps - steps_last_);
+    steps_last_ = steps;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    const double rate = steps_done_here_ / std::max(1e-9, el);
+    const long total_steps = long(spec_.runs.size()) * spec_.budget;
+    log_ << fmt::format("study: {}/{} runs finished, {} running, {} failed; {:.0f} agent steps/s; {:.1f}% of steps; "
+                        "ETA {}\n",
+                        done_before_ + finished_now_, spec_.runs.size(), children_.size(), failed_, rate,
+                        100.0 * steps / double(total_steps), fmt_duration((total_steps - steps) / rate));
+  }
+
+  const StudySpec& spec_;
+  const RunOptions& opt_;
+  std::ostream& log_;
+  Manifest& m_;
+  std::vector<const StudyRun*> queue_;
+  std::size_t next_ = 0;
+  std::map<pid_t, Child> children_;
+  int done_before_ = 0, failed_ = 0, finished_now_ = 0;
+  const Clock::time_point t0_;
+  Clock::time_point last_progress_;
+  long steps_last_ = 0, steps_done_here_ = 0;  // steps seen at the last report; progress made by this command
+};
+
+}  // namespace
+
+int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
+  if (!fs::exists(opt.ppo_train))
+    throw std::invalid_argument("ppo-train not found at '" + opt.ppo_train + "'; build it or pass --ppo-train PATH");
+  if (spec.backend == "slurm") return run_study_slurm(spec, opt, log);
+  PreparedStudy prep = prepare_study(spec, opt, log);
+  return LocalRunner(spec, opt, log, prep).run();
 }
 
 void print_status(const StudySpec& spec, std::ostream& out) {
   const auto states = scan_runs(spec);
-  const int lock = lock_directory(spec.out);
-  const bool active = lock < 0;
-  if (lock >= 0) ::close(lock);
+  const bool active = !lock_directory(spec.out).held();  // a running study holds the lock
   std::map<std::string, std::map<RunStatus, int>> counts;
   double done_wall = 0, remaining = 0;
   int done = 0;

@@ -43,10 +43,7 @@ std::vector<RunState> scan_runs(const StudySpec& spec);
 std::string run_dir(const StudySpec& spec, const StudyRun& run);
 std::string manifest_path(const StudySpec& spec);
 
-// An exclusive lock on DIR/.study.lock held until the returned fd is closed; -1 if another
-// process holds it.
-int lock_directory(const std::string& dir);
-// The same lock, released when the object goes (a throw cannot leak it).
+// An exclusive lock on DIR/.study.lock, released when the object goes (a throw cannot leak it).
 class DirLock {
  public:
   explicit DirLock(int fd = -1) : fd_(fd) {}
@@ -60,6 +57,8 @@ class DirLock {
  private:
   int fd_;
 };
+// Takes the lock of DIR (creating DIR); not held() when another process holds it.
+DirLock lock_directory(const std::string& dir);
 
 // The start every backend shares: the directory lock (throws if another `study run` holds it),
 // the scan of the runs, the changed-config check (throws unless opt.restart_changed, then discards

@@ -196,29 +196,11 @@ StudySpec load_study(const std::string& name_or_path) {
   return parse_study(util::read_file(path), path);
 }
 
-StudySpec parse_study(const std::string& text, const std::string& path, const std::vector<std::string>& extra_keys) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
-  }
-  if (!root.IsMap()) throw std::invalid_argument(path + ": a study file is a YAML mapping (name:, base:, configs:, ...)");
-  std::vector<std::string> allowed = {"name", "description", "base", "configs", "grid", "zip", "seeds", "budget",
-                                      "eval", "workers", "threads", "out", "collapse", "bootstrap", "baseline",
-                                      "train_bin", "backend", "slurm"};
-  allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
-  check_keys(root, path, "the study file", allowed);
+namespace {
 
-  StudySpec s;
-  s.path = path;
-  s.text = text;
-  s.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
-  if (s.name.empty() || safe_name(s.name) != s.name || s.name.find(',') != std::string::npos)
-    fail(path, root["name"], "'name' must be a plain file name (letters, digits, . - _): set `name:` when the "
-                             "file's name is not one");
-  if (root["description"]) s.description = root["description"].as<std::string>();
-
+// The configs: explicit ones (each on top of base), or one unnamed config, crossed with the grid's
+// and the zip's rows; names are unique.
+std::vector<StudyConfig> parse_configs(const YAML::Node& root, const std::string& path) {
   std::vector<std::pair<std::string, std::string>> base;
   if (root["base"]) base = run_keys(root["base"], path, "base", false);
 
@@ -289,9 +271,11 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   for (const auto& c : configs)
     if (!names.insert(c.name).second)
       fail(path, root["configs"] ? root["configs"] : root, "two configs are both named '" + c.name + "'; give them distinct names");
-  s.configs = std::move(configs);
+  return configs;
+}
 
-  // Seeds, budget, evaluation schedule, workers.
+// Seeds, budget, evaluation schedule, workers, threads and the output directory.
+void parse_schedule(const YAML::Node& root, const std::string& path, StudySpec& s) {
   const auto seeds = root["seeds"];
   if (!seeds) throw std::invalid_argument(path + ": 'seeds' is required: a count (seeds: 5) or a list (seeds: [1, 2])");
   if (seeds.IsSequence()) {
@@ -329,6 +313,11 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   s.out = root["out"] ? root["out"].as<std::string>() : "results/" + s.name;
   if (s.out.empty()) fail(path, root["out"], "'out' is empty");
 
+}
+
+// How the runs are judged: the collapse rule, the bootstrap, the binned training curves and the
+// baseline config the others are compared with.
+void parse_analysis(const YAML::Node& root, const std::string& path, StudySpec& s) {
   if (const auto c = root["collapse"]) {
     if (!c.IsMap()) fail(path, c, "'collapse' must be a mapping");
     check_keys(c, path, "collapse", {"smooth", "final_window", "threshold", "delta", "floor", "cvar_alpha"});
@@ -362,17 +351,51 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
     if (s.train_bin < 0 || s.train_bin > s.budget)
       fail(path, root["train_bin"], "'train_bin' must be in [0, budget] agent steps (0: no binned curves)");
   }
+  s.baseline = s.configs.front().name;
+  if (root["baseline"]) {
+    s.baseline = root["baseline"].as<std::string>();
+    if (std::none_of(s.configs.begin(), s.configs.end(), [&](const StudyConfig& c) { return c.name == s.baseline; })) fail(path, root["baseline"], "'baseline' names no config: '" + s.baseline + "'");
+  }
+
+}
+
+// Where the runs execute: here, or as Slurm jobs.
+void parse_backend(const YAML::Node& root, const std::string& path, StudySpec& s) {
   if (root["backend"]) {
     s.backend = root["backend"].as<std::string>();
     if (s.backend != "local" && s.backend != "slurm") fail(path, root["backend"], "'backend' must be local or slurm");
   }
   if (const auto sl = root["slurm"]) parse_slurm(sl, path, s.slurm);
-  s.baseline = s.configs.front().name;
-  if (root["baseline"]) {
-    s.baseline = root["baseline"].as<std::string>();
-    if (!names.count(s.baseline)) fail(path, root["baseline"], "'baseline' names no config: '" + s.baseline + "'");
-  }
+}
 
+}  // namespace
+
+StudySpec parse_study(const std::string& text, const std::string& path, const std::vector<std::string>& extra_keys) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) throw std::invalid_argument(path + ": a study file is a YAML mapping (name:, base:, configs:, ...)");
+  std::vector<std::string> allowed = {"name", "description", "base", "configs", "grid", "zip", "seeds", "budget",
+                                      "eval", "workers", "threads", "out", "collapse", "bootstrap", "baseline",
+                                      "train_bin", "backend", "slurm"};
+  allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
+  check_keys(root, path, "the study file", allowed);
+
+  StudySpec s;
+  s.path = path;
+  s.text = text;
+  s.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
+  if (s.name.empty() || safe_name(s.name) != s.name || s.name.find(',') != std::string::npos)
+    fail(path, root["name"], "'name' must be a plain file name (letters, digits, . - _): set `name:` when the "
+                             "file's name is not one");
+  if (root["description"]) s.description = root["description"].as<std::string>();
+  s.configs = parse_configs(root, path);
+  parse_schedule(root, path, s);
+  parse_analysis(root, path, s);
+  parse_backend(root, path, s);
   expand_runs(s);
   return s;
 }

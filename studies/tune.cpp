@@ -365,7 +365,7 @@ void plot_trials(const TuneSpec& spec, const std::vector<Trial>& trials) {
 int run_tune(const TuneSpec& spec, const std::string& ppo_train, std::ostream& log, const std::string& study_bin) {
   const std::string out = spec.study.out;
   fs::create_directories(out);
-  const DirLock lock(lock_directory(out));
+  const DirLock lock = lock_directory(out);
   if (!lock.held()) throw std::runtime_error("another `study tune` is working in '" + out + "'");
   const std::string trials_path = out + "/trials.csv";
   const std::vector<Trial> cache = read_trials_csv(trials_path, spec.params);

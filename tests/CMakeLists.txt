@@ -28,6 +28,10 @@ add_executable(kerb_optim_tests
 target_link_libraries(kerb_optim_tests PRIVATE kerb_optim kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_optim_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+add_executable(kerb_util_tests unit/util/test_binary_io.cpp)
+target_link_libraries(kerb_util_tests PRIVATE kerb_util kerb_flags GTest::gtest_main)
+gtest_discover_tests(kerb_util_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 add_executable(kerb_nn_tests unit/nn/test_layers.cpp unit/nn/test_weights.cpp)
 target_link_libraries(kerb_nn_tests PRIVATE kerb_nn kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_nn_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -39,6 +43,7 @@ add_executable(kerb_ppo_tests
   unit/ppo/test_training.cpp
   unit/ppo/test_obs_normalizer.cpp
   unit/ppo/test_plasticity.cpp
+  unit/ppo/test_actor_critic.cpp
 )
 target_link_libraries(kerb_ppo_tests PRIVATE kerb_ppo kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_ppo_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,7 +1,7 @@
 #pragma once
 // The numeric CSV files of a run directory (updates.csv, eval.csv, episodes.csv), read by column
-// name. A last row cut short by a kill mid-append is dropped; any other bad cell is an error
-// naming the file and line.
+// name. A last row cut short by a kill mid-append is dropped; an empty cell (a column added after
+// the row was written) is NaN; any other bad cell is an error naming the file and line.
 #include <string>
 #include <vector>
 
@@ -15,5 +15,7 @@ struct CsvTable {
 };
 
 CsvTable read_csv_table(const std::string& path);  // or PATH.gz; a missing file is an error naming it
+// The header and only the last `rows` complete rows (for polling a long run's progress).
+CsvTable read_csv_tail(const std::string& path, std::size_t rows);
 
 }  // namespace kerb::util

@@ -33,16 +33,14 @@ void CarRacingEnv::write_obs(void* obs) const {
   std::memcpy(obs, f.data, spec_.obs_bytes());
 }
 
-void CarRacingEnv::reset(std::optional<std::uint64_t> seed, void* obs) {
+void CarRacingEnv::reset_episode(std::optional<std::uint64_t> seed, void* obs) {
   pipe_->reset(seed);
-  episode_return_ = pipe_->reset_reward();
-  episode_length_ = 0;
   last_tiles_ = 0;
   steps_since_tile_ = 0;
   write_obs(obs);
 }
 
-EnvStep CarRacingEnv::step(const float* action, void* obs) {
+EnvStep CarRacingEnv::step_episode(const float* action, void* obs) {
   Action a;
   if (spec_.discrete()) {
     if (!std::isfinite(action[0])) throw std::invalid_argument("discrete action is not a finite number");
@@ -52,8 +50,6 @@ EnvStep CarRacingEnv::step(const float* action, void* obs) {
     check_action(a);
   }
   const StepResult r = pipe_->step(a, true);
-  ++episode_length_;
-  episode_return_ += r.reward;
   EnvStep s;
   s.true_reward = r.reward;
   s.terminated = r.terminated;
@@ -72,12 +68,7 @@ EnvStep CarRacingEnv::step(const float* action, void* obs) {
   }
   last_tiles_ = r.info.tiles_visited;
   s.reward = learner;
-  if (s.terminated || s.truncated) {
-    s.episode_done = true;
-    s.episode_return = episode_return_;
-    s.episode_length = episode_length_;
-    s.lap_finished = r.info.lap_finished;
-  }
+  if (s.terminated || s.truncated) s.lap_finished = r.info.lap_finished;
   write_obs(obs);
   return s;
 }

@@ -22,20 +22,20 @@ class CarRacingEnv final : public Env {
  public:
   explicit CarRacingEnv(PipelineConfig pipeline = {}, TrainingAids aids = {});
   const EnvSpec& spec() const override { return spec_; }
-  void reset(std::optional<std::uint64_t> seed, void* obs) override;
-  EnvStep step(const float* action, void* obs) override;
   FrameEnv& pipeline() { return *pipe_; }
   CarRacing& car_racing() { return *base_; }
 
  private:
+  void reset_episode(std::optional<std::uint64_t> seed, void* obs) override;
+  EnvStep step_episode(const float* action, void* obs) override;
+  double reset_true_reward() const override { return pipe_->reset_reward(); }
   void write_obs(void* obs) const;
   PipelineConfig cfg_;
   TrainingAids aids_;
   EnvSpec spec_;
   std::unique_ptr<FrameEnv> pipe_;
   CarRacing* base_ = nullptr;
-  double episode_return_ = 0;
-  int episode_length_ = 0, last_tiles_ = 0, steps_since_tile_ = 0;
+  int last_tiles_ = 0, steps_since_tile_ = 0;
 };
 
 }  // namespace kerb::env

@@ -2,8 +2,13 @@
 // What a learner sees of any env: a spec (observation shape and type, action space), reset into a
 // caller-owned observation buffer, step from a float action, and the episode statistics of
 // Gymnasium's RecordEpisodeStatistics (true return, length, lap_finished) when an episode ends.
-// CarRacing (through the pixel pipeline) and Pendulum both implement it, so PPO and the vector env
-// know nothing about either.
+// CarRacing (through the pixel pipeline), Pendulum and the MuJoCo tasks implement it, so PPO and
+// the vector env know nothing about any of them.
+//
+// The episode bookkeeping is the framework's, as EnvPool's is: an env implements reset_episode()
+// and step_episode() (its reward, true reward, termination and its own truncation), and Env's
+// reset() and step() add the optional time limit (Gymnasium's TimeLimit, for an env whose own
+// dynamics have none) and the statistics on the step that ends an episode.
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
@@ -50,13 +55,29 @@ class Env {
   virtual ~Env() = default;
   virtual const EnvSpec& spec() const = 0;
   // obs points at spec().obs_bytes() bytes. seed: reseed (nullopt continues the env's stream).
-  virtual void reset(std::optional<std::uint64_t> seed, void* obs) = 0;
+  void reset(std::optional<std::uint64_t> seed, void* obs);
   // action: action_dim floats, or one float holding the discrete index. Throws on NaN/Inf.
-  virtual EnvStep step(const float* action, void* obs) = 0;
+  EnvStep step(const float* action, void* obs);
   // State that replaying the current episode from its reset seed does not rebuild (VectorEnv's
   // resume saves it before the replay and restores it before the reset); most envs have none.
   virtual void save_state(std::ostream& out) const { (void)out; }
   virtual void load_state(std::istream& in) { (void)in; }
+
+ protected:
+  virtual void reset_episode(std::optional<std::uint64_t> seed, void* obs) = 0;
+  // Fills reward, true_reward, terminated, truncated and what else the env knows (lap_finished on
+  // its last step, tiles_visited); the episode_* fields are left to Env.
+  virtual EnvStep step_episode(const float* action, void* obs) = 0;
+  // True reward the env's reset itself collected (CarRacing's skipped zoom frames), which the
+  // episode's return includes.
+  virtual double reset_true_reward() const { return 0; }
+  // Truncates every episode after this many agent steps; 0 (the default) leaves it to the env.
+  void set_time_limit(int agent_steps) { time_limit_ = agent_steps; }
+
+ private:
+  int time_limit_ = 0;
+  int episode_length_ = 0;
+  double episode_return_ = 0;
 };
 
 }  // namespace kerb::env

@@ -6,6 +6,8 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "util/binary_io.h"
+
 namespace kerb::env {
 
 VectorEnv::VectorEnv(int num_envs, const Factory& make, int threads) : n_(num_envs), threads_(threads) {
@@ -73,34 +75,27 @@ void VectorEnv::step(const float* actions) {
 }
 
 void VectorEnv::save_state(std::ostream& out) const {
-  auto put = [&](std::uint64_t v) { out.write(reinterpret_cast<const char*>(&v), sizeof v); };
-  put(static_cast<std::uint64_t>(n_));
-  put(seed_);
+  util::BinaryWriter w(out);
+  w.pod(static_cast<std::uint64_t>(n_));
+  w.pod(seed_);
   for (int i = 0; i < n_; ++i) {
-    put(episodes_[i]);
-    put(since_reset_[i].size());
-    out.write(reinterpret_cast<const char*>(since_reset_[i].data()),
-              static_cast<std::streamsize>(since_reset_[i].size() * sizeof(float)));
+    w.pod(episodes_[i]);
+    w.pod(static_cast<std::uint64_t>(since_reset_[i].size()));
+    w.bytes(since_reset_[i].data(), since_reset_[i].size() * sizeof(float));
     envs_[i]->save_state(out);
   }
 }
 
 void VectorEnv::load_state(std::istream& in) {
-  auto get = [&] {
-    std::uint64_t v = 0;
-    if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) throw std::runtime_error("vector env state is truncated");
-    return v;
-  };
-  if (get() != static_cast<std::uint64_t>(n_))
-    throw std::runtime_error("vector env state is for a different number of envs");
-  seed_ = get();
+  util::BinaryReader r(in, "vector env state");
+  if (r.pod<std::uint64_t>("env count") != static_cast<std::uint64_t>(n_)) r.fail("for a different number of envs");
+  seed_ = r.pod<std::uint64_t>("seed");
   for (int i = 0; i < n_; ++i) {
-    episodes_[i] = get();
-    const std::uint64_t len = get();
-    if (len % action_width_ != 0 || len > (1u << 26)) throw std::runtime_error("vector env state is corrupted");
+    episodes_[i] = r.pod<std::uint64_t>("episode counter");
+    const auto len = r.pod<std::uint64_t>("action count");
+    if (len % action_width_ != 0 || len > (1u << 26)) r.fail("corrupted (action count)");
     since_reset_[i].resize(len);
-    if (!in.read(reinterpret_cast<char*>(since_reset_[i].data()), static_cast<std::streamsize>(len * sizeof(float))))
-      throw std::runtime_error("vector env state is truncated");
+    r.bytes(since_reset_[i].data(), len * sizeof(float), "actions");
     envs_[i]->load_state(in);
   }
   const std::size_t ob = spec().obs_bytes();

@@ -39,19 +39,17 @@ void LocomotionEnv::write_obs(void* obs) const {
   for (double v : task_.observation()) *o++ = static_cast<float>(v);
 }
 
-void LocomotionEnv::reset(std::optional<std::uint64_t> seed, void* obs) {
+void LocomotionEnv::reset_episode(std::optional<std::uint64_t> seed, void* obs) {
   if (schedule_.every > 0) {
     const auto k = std::min(static_cast<std::size_t>(steps_ / schedule_.every), schedule_.values.size() - 1);
     task_.set_floor_friction_scale(schedule_.values[k]);
   }
   steps_at_reset_ = steps_;
   task_.reset(seed);
-  episode_return_ = 0;
-  episode_length_ = 0;
   write_obs(obs);
 }
 
-EnvStep LocomotionEnv::step(const float* action, void* obs) {
+EnvStep LocomotionEnv::step_episode(const float* action, void* obs) {
   for (int i = 0; i < spec_.action_dim; ++i) action_[i] = action[i];
   last_ = task_.step(action_.data());
   ++steps_;
@@ -60,13 +58,6 @@ EnvStep LocomotionEnv::step(const float* action, void* obs) {
   r.reward = r.true_reward = last_.reward;
   r.terminated = last_.terminated;
   r.truncated = last_.truncated;
-  episode_return_ += last_.reward;
-  ++episode_length_;
-  if (r.terminated || r.truncated) {
-    r.episode_done = true;
-    r.episode_return = episode_return_;
-    r.episode_length = episode_length_;
-  }
   return r;
 }
 

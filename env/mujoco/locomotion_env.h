@@ -28,8 +28,6 @@ class LocomotionEnv final : public Env {
  public:
   explicit LocomotionEnv(const LocomotionConfig& cfg, FrictionSchedule schedule = {});
   const EnvSpec& spec() const override { return spec_; }
-  void reset(std::optional<std::uint64_t> seed, void* obs) override;
-  EnvStep step(const float* action, void* obs) override;
   Locomotion& task() { return task_; }
   const LocomotionStep& last_step() const { return last_; }
   double floor_friction() const { return task_.floor_friction_scale(); }  // the current episode's
@@ -37,13 +35,13 @@ class LocomotionEnv final : public Env {
   void load_state(std::istream& in) override;
 
  private:
+  void reset_episode(std::optional<std::uint64_t> seed, void* obs) override;
+  EnvStep step_episode(const float* action, void* obs) override;
   void write_obs(void* obs) const;
   Locomotion task_;
   EnvSpec spec_;
   std::vector<double> action_;
   LocomotionStep last_;
-  double episode_return_ = 0;
-  int episode_length_ = 0;
   FrictionSchedule schedule_;
   long steps_ = 0, steps_at_reset_ = 0;  // this env's steps in all
 };

@@ -25,6 +25,7 @@ Pendulum::Pendulum(int max_episode_steps) {
   spec_.action_low = {-2.f};
   spec_.action_high = {2.f};
   spec_.max_episode_steps = max_episode_steps;
+  set_time_limit(max_episode_steps);
 }
 
 void Pendulum::write_obs(void* obs) const {
@@ -34,16 +35,14 @@ void Pendulum::write_obs(void* obs) const {
   o[2] = static_cast<float>(thdot_);
 }
 
-void Pendulum::reset(std::optional<std::uint64_t> seed, void* obs) {
+void Pendulum::reset_episode(std::optional<std::uint64_t> seed, void* obs) {
   rng_.reseed_for_reset(seed);
   th_ = rng_.uniform(-kPi, kPi);
   thdot_ = rng_.uniform(-1.0, 1.0);
-  steps_ = 0;
-  episode_return_ = 0;
   write_obs(obs);
 }
 
-EnvStep Pendulum::step(const float* action, void* obs) {
+EnvStep Pendulum::step_episode(const float* action, void* obs) {
   if (!std::isfinite(action[0]))
     throw std::invalid_argument("pendulum action is " + std::string(std::isnan(action[0]) ? "NaN" : "infinite") +
                                 "; it must be a finite torque (clipped to [-2, 2])");
@@ -55,16 +54,8 @@ EnvStep Pendulum::step(const float* action, void* obs) {
   newthdot = std::clamp(newthdot, -max_speed, max_speed);
   th_ = th_ + newthdot * dt;
   thdot_ = newthdot;
-  ++steps_;
   EnvStep r;
   r.reward = r.true_reward = -costs;
-  episode_return_ += -costs;
-  r.truncated = spec_.max_episode_steps > 0 && steps_ >= spec_.max_episode_steps;
-  if (r.truncated) {
-    r.episode_done = true;
-    r.episode_return = episode_return_;
-    r.episode_length = steps_;
-  }
   write_obs(obs);
   return r;
 }

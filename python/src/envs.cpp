@@ -11,7 +11,7 @@
 namespace kerb::python {
 namespace {
 
-// CarRacing-v3's raw frames behind env::Env, with RecordEpisodeStatistics.
+// CarRacing-v3's raw frames behind env::Env (which adds RecordEpisodeStatistics).
 class RgbCarRacing final : public env::Env {
  public:
   explicit RgbCarRacing(const env::CarRacingConfig& c) : car_(c) {
@@ -28,11 +28,12 @@ class RgbCarRacing final : public env::Env {
     spec_.max_episode_steps = c.max_episode_steps;
   }
   const env::EnvSpec& spec() const override { return spec_; }
-  void reset(std::optional<std::uint64_t> seed, void* obs) override {
+
+ private:
+  void reset_episode(std::optional<std::uint64_t> seed, void* obs) override {
     std::memcpy(obs, car_.reset(seed).data, spec_.obs_bytes());
-    ret_ = 0, len_ = 0;
   }
-  env::EnvStep step(const float* action, void* obs) override {
+  env::EnvStep step_episode(const float* action, void* obs) override {
     env::StepResult r;
     if (spec_.discrete()) {
       if (!std::isfinite(action[0])) throw std::invalid_argument("discrete action is not a finite number");
@@ -41,23 +42,16 @@ class RgbCarRacing final : public env::Env {
       r = car_.step(env::Action{action[0], action[1], action[2]});
     }
     std::memcpy(obs, car_.observation().data, spec_.obs_bytes());
-    ret_ += r.reward, ++len_;
     env::EnvStep s;
     s.reward = s.true_reward = r.reward;
     s.terminated = r.terminated, s.truncated = r.truncated;
     s.tiles_visited = r.info.tiles_visited;
-    if (r.terminated || r.truncated) {
-      s.episode_done = true, s.episode_return = ret_, s.episode_length = len_;
-      s.lap_finished = r.info.lap_finished.value_or(false);
-    }
+    if (r.terminated || r.truncated) s.lap_finished = r.info.lap_finished.value_or(false);
     return s;
   }
 
- private:
   env::CarRacing car_;
   env::EnvSpec spec_;
-  double ret_ = 0;
-  int len_ = 0;
 };
 
 struct Kwargs {
