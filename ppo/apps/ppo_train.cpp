@@ -1,4 +1,4 @@
-// ppo-train: trains PPO on CarRacing (continuous by default) or Pendulum.
+// ppo-train: trains PPO on CarRacing (continuous by default), Pendulum or a MuJoCo locomotion task.
 //   ppo-train --continuous                      CarRacing, continuous actions, defaults that learn
 //   ppo-train --discrete | --env pendulum       the 5 discrete actions | Pendulum-v1
 //   --config run.yaml --set key=value ...       defaults < config file < flags < --set
@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using namespace kerb::ppo;
 
 int main(int argc, char** argv) {
-  CLI::App app{"ppo-train: PPO on CarRacing or Pendulum"};
+  CLI::App app{"ppo-train: PPO on CarRacing, Pendulum or a MuJoCo locomotion task"};
   bool continuous = false, discrete = false, print_config = false;
   std::string env_name, config_file, out, resume;
   std::vector<std::string> sets;
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   std::string seed, steps, threads, stop_after_text;
   app.add_flag("--continuous", continuous, "CarRacing with continuous actions (the default)");
   app.add_flag("--discrete", discrete, "CarRacing with the 5 discrete actions");
-  app.add_option("--env", env_name, "carracing (default) or pendulum");
+  app.add_option("--env", env_name, "carracing (default), pendulum, hopper, walker2d, halfcheetah or ant");
   app.add_option("--config", config_file, "YAML run config, or a recipe's name: cleanrl, dohare");
   app.add_option("--set", sets, "override one key: --set lr=1e-4 (repeatable)");
   app.add_flag("--print-config", print_config, "print the resolved config and exit");
