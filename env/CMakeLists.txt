@@ -5,6 +5,7 @@
 #   mujoco/     Gymnasium's v4 locomotion tasks on MuJoCo 2.2.2, with Kerb's own model files
 add_library(kerb_env
   core/env.cpp
+  core/action_csv.cpp
   core/numpy_rng.cpp
   core/ziggurat_tables.cpp
   core/data_dir.cpp

@@ -1,5 +1,6 @@
 #include "ppo/checkpoint.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -17,9 +18,17 @@ void put_counters(util::BinaryWriter& w, const RunCounters& c) {
   w.pod(c.elapsed_s), w.pod(c.last_eval), w.pod(c.last_eval_step);
 }
 
-void get_counters(util::BinaryReader& r, RunCounters& c) {
+// The counters, checked against the config: a run can only be between its first and last update,
+// and a corrupted count must not send the resumed run into years of updates or evaluations.
+void get_counters(util::BinaryReader& r, RunCounters& c, const PpoConfig& cfg) {
   for (long* v : {&c.update, &c.global_step, &c.episodes, &c.next_eval, &c.next_ckpt}) r.get(*v, "counters");
   r.get(c.elapsed_s, "counters"), r.get(c.last_eval, "counters"), r.get(c.last_eval_step, "counters");
+  const long batch = static_cast<long>(cfg.num_envs) * cfg.rollout_steps;
+  const long updates = (cfg.total_steps + batch - 1) / batch;
+  if (c.update < 0 || c.update > updates || c.global_step != c.update * batch || c.episodes < 0 || c.next_eval < 0 ||
+      c.next_ckpt < 0 || c.last_eval_step < -1 || c.last_eval_step > c.global_step || !std::isfinite(c.elapsed_s) ||
+      c.elapsed_s < 0)
+    r.fail("corrupted (its counters are impossible for this config)");
 }
 
 // A checkpoint from an older Kerb lacks the config keys added since; they take their defaults, as
@@ -74,7 +83,7 @@ void load_checkpoint(const std::string& dir, const RunState& s) {
     util::BinaryReader r(in, "the file");
     r.expect_magic(kMagic, "not a Kerb checkpoint");
     expect_same_config(r.str("config", 1u << 24), s.cfg, path);
-    get_counters(r, s.counters);
+    get_counters(r, s.counters, s.cfg);
     s.rng.load(r.str("sampling state", 1u << 16));
     s.collector.load_reward_scaling(in);
     const auto n = r.pod<std::uint64_t>("recent returns");

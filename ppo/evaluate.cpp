@@ -58,22 +58,29 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
   return std::make_unique<env::CarRacingEnv>(p, aids);
 }
 
-Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
+Policy make_policy(const PpoConfig& cfg) {
   const auto probe = make_env(cfg, true);
   Policy p;
   p.model = std::make_unique<ActorCritic>(probe->spec(), cfg);
-  const std::string path = dir + "/model.bin";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("no model.bin in '" + dir + "'");
+  if (cfg.norm_obs) p.norm = std::make_unique<ObsNormalizer>(probe->spec().obs_size(), cfg.obs_clip);
+  return p;
+}
+
+void read_policy(std::istream& in, const std::string& path, Policy& p) {
   try {
     p.model->load_weights(in);
-    if (cfg.norm_obs) {
-      p.norm = std::make_unique<ObsNormalizer>(probe->spec().obs_size(), cfg.obs_clip);
-      p.norm->load(in);
-    }
+    if (p.norm) p.norm->load(in);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
+}
+
+Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
+  Policy p = make_policy(cfg);
+  const std::string path = dir + "/model.bin";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("no model.bin in '" + dir + "'");
+  read_policy(in, path, p);
   return p;
 }
 

@@ -4,6 +4,7 @@
 // With `stochastic` the sampling policy is run instead (seeded by sample_seed): for a clipped
 // Gaussian the two differ, because clip(mean) is not what the noisy policy does on average (a
 // brake mean just above -1 brakes a little on every step, while the samples mostly brake 0).
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,9 @@ struct Policy {
   std::unique_ptr<ObsNormalizer> norm;
 };
 Policy load_policy(const std::string& dir, const PpoConfig& cfg);
+// The two steps of load_policy: a policy of the config's shape (weights as initialised), and
+// model.bin's contents read into it. After a rejection the policy may hold part of the file: discard it.
+Policy make_policy(const PpoConfig& cfg);
+void read_policy(std::istream& in, const std::string& path, Policy& p);
 
 }  // namespace kerb::ppo

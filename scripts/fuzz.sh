@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (build-fuzz/, -DKERB_FUZZ=ON) and runs each for SECONDS
-# (default 60) from the committed seed corpora in tests/fuzz/corpus/, on copies, so a run never
-# edits the committed files. A target that finds a crash or a broken property stops the script
-# with its reproducer (crash-*, in build-fuzz/findings/<target>/); replay one with
-#   build-fuzz/tests/fuzz/fuzz_<target> build-fuzz/findings/<target>/crash-...
+# Builds the libFuzzer targets with clang (-DKERB_FUZZ=ON, in $KERB_FUZZ_BUILD, default build-fuzz/)
+# and runs each for SECONDS (default 60) from the committed seed corpora in tests/fuzz/corpus/, on
+# copies, so a run never edits the committed files. A target that finds a crash or a broken
+# property stops the script with its reproducer (crash-*, in <build>/findings/<target>/); replay one
+#   <build>/tests/fuzz/fuzz_<target> <build>/findings/<target>/crash-...
 #   scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
+dir=${KERB_FUZZ_BUILD:-build-fuzz}
 cxx=$(command -v clang++-14 || command -v clang++ || true)
 [ -n "$cxx" ] || { echo "fuzz: clang++ not found (Debian: clang-14 libclang-rt-14-dev)" >&2; exit 1; }
-dir=build-fuzz
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" -DKERB_FUZZ=ON \
-  -DKERB_BUILD_TESTS=OFF -DKERB_BUILD_BENCHMARKS=OFF -DKERB_PYTHON=OFF >/dev/null
-targets=(config study track model)
+# A build directory already configured for fuzzing (scripts/test.sh's sanitizer build) is used as it is.
+if ! grep -q "^KERB_FUZZ:BOOL=ON" "$dir/CMakeCache.txt" 2>/dev/null; then
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" -DKERB_FUZZ=ON \
+    -DKERB_BUILD_TESTS=OFF -DKERB_BUILD_BENCHMARKS=OFF -DKERB_PYTHON=OFF >/dev/null
+fi
+targets=(config study track model checkpoint actions mujoco_model)
 cmake --build "$dir" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 for t in "${targets[@]}"; do
   work=$(mktemp -d)
@@ -30,7 +33,7 @@ for t in "${targets[@]}"; do
     exit 1
   fi
   grep -E "stat::number_of_executed_units|stat::new_units_added" "$dir/findings/$t/log.txt" | tr '\n' ' '
-  echo
+  grep -oE "cov: [0-9]+" "$dir/findings/$t/log.txt" | tail -1
   rm -rf "$work"
 done
 echo "fuzz: every target ran ${seconds}s without a failure"

@@ -13,6 +13,8 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   # the Slurm backend's tests run against a one-node Slurm (scripts/slurm-local.sh)
   slurmctld slurmd slurm-client munge
+  # the sanitizer and fuzzing build (scripts/test.sh, scripts/fuzz.sh): clang with libFuzzer
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds, and passes the tests: the Release build runs every label that is
 # not `slow` (`slurm` against a local one-node Slurm when run as root, skipped by
-# KERB_SKIP_SLURM=1 otherwise); an ASan+UBSan build runs the unit tests again.
+# KERB_SKIP_SLURM=1 otherwise); an ASan+UBSan build runs the unit tests again. With clang (Debian's
+# clang-14) that build is also the fuzzing build, and every fuzz target then runs for
+# KERB_FUZZ_SECONDS (default 20) from its seed corpus; without clang it is a GCC build, unfuzzed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -16,7 +18,16 @@ else
 fi
 (cd build && ctest --output-on-failure -LE slow -j"$(nproc)")
 if [ "${KERB_SKIP_SANITIZE:-0}" != "1" ]; then
-  scripts/build.sh build-asan -DKERB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKERB_BUILD_BENCHMARKS=OFF
+  clang=$(command -v clang++-14 || command -v clang++ || true)
+  if [ -n "$clang" ]; then
+    scripts/build.sh build-asan -DCMAKE_CXX_COMPILER="$clang" -DKERB_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DKERB_BUILD_BENCHMARKS=OFF
+  else
+    scripts/build.sh build-asan -DKERB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKERB_BUILD_BENCHMARKS=OFF
+  fi
   (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -L unit -j"$(nproc)")
+  if [ -n "$clang" ]; then
+    KERB_FUZZ_BUILD=build-asan scripts/fuzz.sh "${KERB_FUZZ_SECONDS:-20}"
+  fi
 fi
 echo "tests passed"

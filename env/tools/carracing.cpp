@@ -20,6 +20,7 @@
 
 #include "env/carracing/car_racing.h"
 #include "env/carracing/carracing_agent_env.h"
+#include "env/core/action_csv.h"
 #include "env/core/vector_env.h"
 #include "env/core/video.h"
 #include <opencv2/highgui.hpp>
@@ -40,43 +41,13 @@ struct Script {
 // Actions are parsed as float32, then widened: Gymnasium's action space is float32 and its step()
 // casts to float64, so 0.3 arrives as 0.30000001192092896.
 Script read_script(const std::string& path, bool discrete) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot open actions file '" + path + "'");
-  std::string line;
-  if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file; expected a header line");
-  const auto header = kerb::util::split_csv_line(line);
-  const std::vector<std::string> want = discrete ? std::vector<std::string>{"action"}
-                                                 : std::vector<std::string>{"steer", "gas", "brake"};
-  if (header != want)
-    throw std::runtime_error(path + ": header must be '" + (discrete ? "action" : "steer,gas,brake") + "' (with" +
-                             (discrete ? "" : "out") + " --discrete), got '" + line + "'");
   Script s;
-  int lineno = 1;
-  while (std::getline(f, line)) {
-    ++lineno;
-    if (line.empty() || line == "\r") continue;
-    const auto cells = kerb::util::split_csv_line(line);
-    if (cells.size() != want.size())
-      throw std::runtime_error(fmt::format("{}:{}: expected {} values, got {}", path, lineno, want.size(), cells.size()));
-    try {
-      if (discrete) {
-        std::size_t used = 0;
-        const int a = std::stoi(cells[0], &used);
-        if (used != cells[0].size()) throw std::invalid_argument("trailing characters");
-        s.discrete.push_back(a);
-      } else {
-        ke::Action a;
-        double* dst[3] = {&a.steer, &a.gas, &a.brake};
-        for (int k = 0; k < 3; ++k) {
-          std::size_t used = 0;
-          *dst[k] = static_cast<double>(std::stof(cells[k], &used));
-          if (used != cells[k].size()) throw std::invalid_argument("trailing characters");
-        }
-        s.continuous.push_back(a);
-      }
-    } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("{}:{}: '{}' is not a valid action row", path, lineno, line));
-    }
+  if (discrete) {
+    for (const auto& row : ke::read_action_csv(path, {"action"}, ke::ActionCell::kInteger, " (with --discrete)"))
+      s.discrete.push_back(static_cast<int>(row[0]));
+  } else {
+    for (const auto& row : ke::read_action_csv(path, {"steer", "gas", "brake"}, ke::ActionCell::kFloat32, " (without --discrete)"))
+      s.continuous.push_back({row[0], row[1], row[2]});
   }
   return s;
 }

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "util/file_io.h"
+#include "env/core/action_csv.h"
 #include "env/core/vector_env.h"
 #include "env/core/video.h"
 #include "env/mujoco/locomotion.h"
@@ -34,37 +35,9 @@ namespace {
 // A header a0,a1,...,a{width-1} and one row of doubles per step. Values are taken as written, in
 // double: Gymnasium's MuJoCo envs do not cast actions to float32.
 std::vector<std::vector<double>> read_actions(const std::string& path, int width) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot open actions file '" + path + "'");
-  std::string line;
-  if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file; expected a header line a0,a1,...");
-  std::string want;
-  for (int i = 0; i < width; ++i) want += (i ? ",a" : "a") + std::to_string(i);
-  const auto header = kerb::util::split_csv_line(line);
-  std::string got;
-  for (std::size_t i = 0; i < header.size(); ++i) got += (i ? "," : "") + header[i];
-  if (got != want)
-    throw std::runtime_error(fmt::format("{}:1: header must be '{}' ({} actions), got '{}'", path, want, width, line));
-  std::vector<std::vector<double>> rows;
-  int lineno = 1;
-  while (std::getline(f, line)) {
-    ++lineno;
-    if (line.empty() || line == "\r") continue;
-    const auto cells = kerb::util::split_csv_line(line);
-    if (static_cast<int>(cells.size()) != width)
-      throw std::runtime_error(fmt::format("{}:{}: expected {} values, got {}", path, lineno, width, cells.size()));
-    std::vector<double> row(width);
-    for (int i = 0; i < width; ++i) {
-      char* end = nullptr;
-      row[i] = std::strtod(cells[i].c_str(), &end);
-      if (cells[i].empty() || *end != '\0')
-        throw std::runtime_error(fmt::format("{}:{}: a{} = '{}' is not a number", path, lineno, i, cells[i]));
-      if (!std::isfinite(row[i]))
-        throw std::runtime_error(fmt::format("{}:{}: a{} = '{}' is not finite; actions must be finite", path, lineno, i, cells[i]));
-    }
-    rows.push_back(std::move(row));
-  }
-  return rows;
+  std::vector<std::string> columns;
+  for (int i = 0; i < width; ++i) columns.push_back("a" + std::to_string(i));
+  return ke::read_action_csv(path, columns, ke::ActionCell::kFloat64, " (" + std::to_string(width) + " actions)");
 }
 
 std::string json_array(const std::vector<double>& v) {

@@ -74,7 +74,7 @@ TEST(CarracingCli, BadInputFailsWithAMessage) {
   }
   r = run("replay --seed 0 --actions " + actions.string() + " --out " + scratch("x.csv").string());
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.out.find("action.gas is NaN"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bad.csv:2: gas = 'nan' is not finite"), std::string::npos) << r.out;
   r = run("replay --seed 0 --actions /nonexistent.csv --out " + scratch("x.csv").string());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("cannot open"), std::string::npos) << r.out;

@@ -98,6 +98,27 @@ TEST(Training, PendulumImprovesAndResumesBitForBit) {
         << ck.substr(0, 8) + std::string(reinterpret_cast<const char*>(&m), sizeof m) + yaml + ck.substr(16 + n);
     EXPECT_EQ(Trainer(quick(), b.string(), {"test"}).run(true), 0);
   }
+  // Counters no run of this config can have (an update count far below zero would have the resumed
+  // run train for billions of updates) are refused, naming the file, before anything is written.
+  {
+    std::uint64_t n = 0;
+    std::memcpy(&n, ck.data() + 8, sizeof n);
+    const std::size_t counters = 16 + n;
+    for (const long bad_update : {-5'000'000'000L, 1L << 40}) {
+      std::string corrupt = ck;
+      std::memcpy(corrupt.data() + counters, &bad_update, sizeof bad_update);
+      std::ofstream(b / "checkpoint.bin", std::ios::binary) << corrupt;
+      const std::string updates = read(b / "updates.csv");
+      try {
+        Trainer(quick(), b.string(), {"test"}).run(true);
+        FAIL() << "a checkpoint at update " << bad_update << " was accepted";
+      } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("checkpoint.bin"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("counters"), std::string::npos) << e.what();
+      }
+      EXPECT_EQ(read(b / "updates.csv"), updates);
+    }
+  }
   fs::remove_all(root);
 }
 
