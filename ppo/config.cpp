@@ -82,7 +82,6 @@ T parse_int(const std::string& k, const std::string& v) {
     throw std::invalid_argument("config key '" + k + "': " + range());
   return static_cast<T>(d);
 }
-long parse_long(const std::string& k, const std::string& v) { return parse_int<long>(k, v); }
 bool parse_bool(const std::string& k, const std::string& v) {
   if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
   if (v == "false" || v == "0" || v == "no" || v == "off") return false;
@@ -236,11 +235,18 @@ void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string&
   if (root.IsNull()) return;
   if (!root.IsMap()) throw std::invalid_argument(source + ": a run config is a mapping of key: value");
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
     const int line = kv.first.Mark().line + 1;
+    if (!kv.first.IsScalar())
+      throw std::invalid_argument(source + ":" + std::to_string(line) + ": a key must be a plain name (key: value)");
+    const std::string key = kv.first.as<std::string>();
     std::string value;
     if (kv.second.IsSequence()) {
-      for (const auto& item : kv.second) value += (value.empty() ? "" : ",") + item.as<std::string>();
+      for (const auto& item : kv.second) {
+        if (!item.IsScalar())
+          throw std::invalid_argument(source + ":" + std::to_string(item.Mark().line + 1) + ": '" + key +
+                                      "' lists something that is not a plain value; write it as [a, b, ...]");
+        value += (value.empty() ? "" : ",") + item.as<std::string>();
+      }
     } else if (kv.second.IsScalar()) {
       value = kv.second.as<std::string>();
     } else {

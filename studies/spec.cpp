@@ -370,7 +370,14 @@ void parse_backend(const YAML::Node& root, const std::string& path, StudySpec& s
 
 }  // namespace
 
-StudySpec parse_study(const std::string& text, const std::string& path, const std::vector<std::string>& extra_keys) {
+std::string wrong_type_message(const std::string& path, int line, const std::string& what) {
+  return fmt::format("{}:{}: {}: a value here has the wrong type (a mapping or a list where a plain value belongs, "
+                     "or a word where a number or true/false does)", path, line, what);
+}
+
+namespace {
+
+StudySpec parse_study_node(const std::string& text, const std::string& path, const std::vector<std::string>& extra_keys) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -398,6 +405,18 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   parse_backend(root, path, s);
   expand_runs(s);
   return s;
+}
+
+}  // namespace
+
+// yaml-cpp's conversions throw their own exceptions on a node of the wrong kind; they become the
+// file's own error, with the line.
+StudySpec parse_study(const std::string& text, const std::string& path, const std::vector<std::string>& extra_keys) {
+  try {
+    return parse_study_node(text, path, extra_keys);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(wrong_type_message(path, e.mark.line + 1, e.msg));
+  }
 }
 
 void expand_runs(StudySpec& s) {

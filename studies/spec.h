@@ -79,6 +79,8 @@ struct StudySpec {
 // source tree. Throws naming every place it looked.
 std::string resolve_study_path(const std::string& name_or_path);
 StudySpec load_study(const std::string& name_or_path);
+// The error for a YAML node of the wrong kind (yaml-cpp's conversion message, with path and line).
+std::string wrong_type_message(const std::string& path, int line, const std::string& what);
 // `extra_keys` are top-level keys another tool (study tune) parses itself.
 StudySpec parse_study(const std::string& text, const std::string& path,
                       const std::vector<std::string>& extra_keys = {});

@@ -102,7 +102,9 @@ TuneSpec load_tune(const std::string& name_or_path) {
   return parse_tune(util::read_file(path), path);
 }
 
-TuneSpec parse_tune(const std::string& text, const std::string& path) {
+namespace {
+
+TuneSpec parse_tune_node(const std::string& text, const std::string& path) {
   TuneSpec t;
   const std::vector<std::string> extra = {"search",      "algorithm",   "max_evals",    "max_time",
                                           "objective",   "drop_weight", "failure_score", "fresh_seeds",
@@ -196,6 +198,16 @@ TuneSpec parse_tune(const std::string& text, const std::string& path) {
     throw std::invalid_argument(path + ": 'fresh_seeds' is required: the seeds the best point is re-evaluated on");
   }
   return t;
+}
+
+}  // namespace
+
+TuneSpec parse_tune(const std::string& text, const std::string& path) {
+  try {
+    return parse_tune_node(text, path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(wrong_type_message(path, e.mark.line + 1, e.msg));
+  }
 }
 
 std::vector<Trial> search(const std::vector<Param>& params, const SearchOptions& opt, const Evaluate& evaluate,

@@ -58,6 +58,21 @@ TEST(Config, ErrorsNameTheKeyOrLine) {
   EXPECT_EQ(error_of([&] { validate(defaults_for("pendulum")); }), "no error");
 }
 
+// Found by fuzz_config: a list holding a mapping (`[256, 256episodes:]`) or a key that is not a
+// plain name made yaml-cpp throw its own exception out of the config reader (a crash in ppo-train).
+TEST(Config, NestedStructuresAreErrorsNamingTheLine) {
+  PpoConfig c;
+  EXPECT_NE(error_of([&] { apply_yaml_text(c, "lr: 1e-4\nmlp_hidden: [256, 256episodes:]\n", "run.yaml"); })
+                .find("run.yaml:2: 'mlp_hidden' lists something that is not a plain value"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { apply_yaml_text(c, "mlp_hidden: [[64], 64]\n", "run.yaml"); }).find("not a plain value"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { apply_yaml_text(c, "[lr]: 1\n", "run.yaml"); }).find("run.yaml:1: a key must be a plain name"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { apply_yaml_text(c, "{a: 1}: 2\n", "run.yaml"); }).find("a key must be a plain name"),
+            std::string::npos);
+}
+
 TEST(Config, LongsAcceptScientificAndUnderscores) {
   PpoConfig c;
   set_key(c, "total_steps", "2e6");

@@ -106,6 +106,15 @@ TEST(StudySpec, ErrorsNameTheLineAndTheFix) {
   }
 }
 
+// A mapping or a list where a plain value belongs made yaml-cpp's own exception escape the parser.
+TEST(StudySpec, ValuesOfTheWrongKindNameTheLine) {
+  EXPECT_NE(error_of(with("name: demo", "name: {a: 1}")).find("t.yaml:1: "), std::string::npos);
+  EXPECT_NE(error_of(with("name: demo", "name: {a: 1}")).find("has the wrong type"), std::string::npos);
+  EXPECT_NE(error_of(with("description: a test study", "description: [x, y]")).find("t.yaml:2: "), std::string::npos);
+  EXPECT_NE(error_of(with("name: adam,", "name: [adam],")).find("has the wrong type"), std::string::npos);
+  EXPECT_NE(error_of(kGood + std::string("backend: {x: 1}\n")).find("t.yaml:15: "), std::string::npos);
+}
+
 TEST(StudySpec, OutOfRangeRunConfigNamesTheConfig) {
   // Each key is valid alone; the combination is not (an MLP is required for pendulum).
   const std::string e = error_of(with("{name: ns, optimizer: nonstationary_adam}", "{name: ns, trunk: nature}"));
