@@ -191,7 +191,7 @@ Track track_from_json(const std::string& text, const std::string& source) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number beyond double's range
     fail(std::string("not valid JSON (") + e.what() + "); a track file is {\"track\": [[alpha, beta, x, y], ...]}");
   }
   if (!j.is_object() || !j.contains("track") || !j["track"].is_array())

@@ -122,6 +122,9 @@ TEST(TrackFile, MalformedFilesAreClearErrors) {
     return j;
   };
   EXPECT_NO_THROW(track_from_json(circle(20, 3.5).dump()));
+  // Found by fuzz_track: a number beyond double's range made the JSON parser throw out_of_range,
+  // which escaped the reader.
+  EXPECT_NE(message(R"({"track": [[0.48E97600531006111, 0, 0, 0]]})").find("not valid JSON"), std::string::npos);
   auto j = circle(20, 3.5);
   j["track"][4][2] = nullptr;
   EXPECT_NE(message(j.dump()).find("track[4][2] is not a number"), std::string::npos);
