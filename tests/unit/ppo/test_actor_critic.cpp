@@ -31,6 +31,11 @@ std::string load_error(ActorCritic& m, const std::string& blob) {
   return "";
 }
 
+void expect_same_params(ActorCritic& a, ActorCritic& b) {
+  ASSERT_EQ(a.params().size(), b.params().size());
+  for (std::size_t i = 0; i < a.params().size(); ++i) ASSERT_EQ(a.params()[i], b.params()[i]) << i;
+}
+
 }  // namespace
 
 TEST(ModelWeights, RoundTripsExactly) {
@@ -39,8 +44,7 @@ TEST(ModelWeights, RoundTripsExactly) {
   std::ostringstream out;
   a.save_weights(out);
   ASSERT_EQ(load_error(b, out.str()), "");
-  ASSERT_EQ(a.params().size(), b.params().size());
-  for (std::size_t i = 0; i < a.params().size(); ++i) ASSERT_EQ(a.params()[i], b.params()[i]) << i;
+  expect_same_params(a, b);
 }
 
 TEST(ModelWeights, AnotherShapeWithTheSameParameterCountIsRefused) {
@@ -77,5 +81,5 @@ TEST(ModelWeights, OlderFlatFilesStillLoad) {
   std::ostringstream out;
   a.save(out);
   ASSERT_EQ(load_error(b, out.str()), "");
-  for (std::size_t i = 0; i < a.params().size(); ++i) ASSERT_EQ(a.params()[i], b.params()[i]) << i;
+  expect_same_params(a, b);
 }
