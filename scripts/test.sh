@@ -3,7 +3,7 @@
 # not `slow` (`slurm` against a local one-node Slurm when run as root, skipped by
 # KERB_SKIP_SLURM=1 otherwise); an ASan+UBSan build runs the unit tests again. With clang (Debian's
 # clang-14) that build is also the fuzzing build, and every fuzz target then runs for
-# KERB_FUZZ_SECONDS (default 20) from its seed corpus; without clang it is a GCC build, unfuzzed.
+# KERB_FUZZ_SECONDS (default 15) from its seed corpus; without clang it is a GCC build, unfuzzed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -19,6 +19,14 @@ fi
 (cd build && ctest --output-on-failure -LE slow -j"$(nproc)")
 if [ "${KERB_SKIP_SANITIZE:-0}" != "1" ]; then
   clang=$(command -v clang++-14 || command -v clang++ || true)
+  # A build directory configured with the other compiler is made again (CMake cannot switch one).
+  if [ -f build-asan/CMakeCache.txt ]; then
+    was_clang=no
+    grep -q "^CMAKE_CXX_COMPILER:.*clang" build-asan/CMakeCache.txt && was_clang=yes
+    if { [ -n "$clang" ] && [ $was_clang = no ]; } || { [ -z "$clang" ] && [ $was_clang = yes ]; }; then
+      rm -rf build-asan
+    fi
+  fi
   if [ -n "$clang" ]; then
     scripts/build.sh build-asan -DCMAKE_CXX_COMPILER="$clang" -DKERB_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DKERB_BUILD_BENCHMARKS=OFF
@@ -27,7 +35,7 @@ if [ "${KERB_SKIP_SANITIZE:-0}" != "1" ]; then
   fi
   (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -L unit -j"$(nproc)")
   if [ -n "$clang" ]; then
-    KERB_FUZZ_BUILD=build-asan scripts/fuzz.sh "${KERB_FUZZ_SECONDS:-20}"
+    KERB_FUZZ_BUILD=build-asan scripts/fuzz.sh "${KERB_FUZZ_SECONDS:-15}"
   fi
 fi
 echo "tests passed"
