@@ -53,6 +53,8 @@ void ObsNormalizer::load(std::istream& in) {
     throw std::runtime_error("observation normaliser missing (the run was trained with norm_obs)");
   util::BinaryReader r(in, "observation normaliser");
   const auto size = r.pod<double>("size");
+  // The size is stored as a double; one that is no feature count is corruption, not another env.
+  if (!(size >= 0 && size <= 1e9) || size != std::floor(size)) r.fail("corrupted (size)");
   if (size != static_cast<double>(mean_.size()))
     throw std::runtime_error("observation normaliser has " + std::to_string(static_cast<long>(size)) +
                              " features; the env has " + std::to_string(mean_.size()));

@@ -1,7 +1,9 @@
 // The observation normaliser is Gymnasium's RunningMeanStd fed one observation at a time, then
 // NormalizeObservation's (x - mean) / sqrt(var + 1e-8) and a clip; it survives a save and load.
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <stdexcept>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -60,4 +62,36 @@ TEST(ObsNormalizer, TracksTheSampleMeanAndVariance) {
   bytes[20] ^= 1;
   std::stringstream s3(bytes);
   EXPECT_THROW(m.load(s3), std::runtime_error);  // checksum
+}
+
+// Found by fuzz_model: a saved size that is NaN (or no whole number) was converted to an integer for
+// the error message, which is undefined behaviour; it is a corrupted file, and says so.
+TEST(ObsNormalizer, ASizeThatIsNoCountIsCorruption) {
+  ObsNormalizer n(3, 10.0);
+  std::ostringstream out;
+  n.save(out);
+  const std::string blob = out.str();
+  for (const double bad : {std::nan(""), -1.0, 2.5, 1e300}) {
+    std::string b = blob;
+    std::memcpy(b.data() + 8, &bad, sizeof bad);  // the size follows the 8-byte magic
+    std::istringstream in(b);
+    ObsNormalizer m(3, 10.0);
+    try {
+      m.load(in);
+      FAIL() << "size " << bad << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("corrupted (size)"), std::string::npos) << e.what();
+    }
+  }
+  std::string other = blob;
+  const double four = 4;
+  std::memcpy(other.data() + 8, &four, sizeof four);
+  std::istringstream in(other);
+  ObsNormalizer m(3, 10.0);
+  try {
+    m.load(in);
+    FAIL() << "a normaliser of 4 features was loaded for 3";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("has 4 features; the env has 3"), std::string::npos) << e.what();
+  }
 }
