@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (-DKERB_FUZZ=ON, in $KERB_FUZZ_BUILD, default build-fuzz/)
 # and runs each for SECONDS (default 60) from the committed seed corpora in tests/fuzz/corpus/, on
-# copies, so a run never edits the committed files. A target that finds a crash or a broken
+# copies, so a run never edits the committed files. With KERB_FUZZ_RUNS=N each target instead runs
+# N inputs from random seed 1, a budget that does not depend on the machine's speed or load, as CI
+# wants (a time budget on a busy machine runs few inputs and a different set each time). A target that finds a crash or a broken
 # property stops the script with its reproducer (crash-*, in <build>/findings/<target>/); replay one
 #   <build>/tests/fuzz/fuzz_<target> <build>/findings/<target>/crash-...
 #   scripts/fuzz.sh [SECONDS]
@@ -24,8 +26,14 @@ for t in "${targets[@]}"; do
   mkdir -p "$dir/findings/$t"
   dict=()
   case $t in config | study) dict=(-dict=tests/fuzz/yaml.dict) ;; esac
-  echo "fuzz: $t for ${seconds}s"
-  if ! "$dir/tests/fuzz/fuzz_$t" "$work" "${dict[@]}" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 \
+  if [ -n "${KERB_FUZZ_RUNS:-}" ]; then
+    budget=(-runs="$KERB_FUZZ_RUNS" -seed=1)
+    echo "fuzz: $t for $KERB_FUZZ_RUNS inputs"
+  else
+    budget=(-max_total_time="$seconds")
+    echo "fuzz: $t for ${seconds}s"
+  fi
+  if ! "$dir/tests/fuzz/fuzz_$t" "$work" "${dict[@]}" "${budget[@]}" -timeout=20 -rss_limit_mb=4096 \
        -artifact_prefix="$dir/findings/$t/" -print_final_stats=1 > "$dir/findings/$t/log.txt" 2>&1; then
     tail -40 "$dir/findings/$t/log.txt" >&2
     echo "fuzz: $t found a failure; reproducer in $dir/findings/$t/" >&2
@@ -36,4 +44,4 @@ for t in "${targets[@]}"; do
   grep -oE "cov: [0-9]+" "$dir/findings/$t/log.txt" | tail -1
   rm -rf "$work"
 done
-echo "fuzz: every target ran ${seconds}s without a failure"
+echo "fuzz: every target ran without a failure"

@@ -2,8 +2,9 @@
 # Installs dependencies, builds, and passes the tests: the Release build runs every label that is
 # not `slow` (`slurm` against a local one-node Slurm when run as root, skipped by
 # KERB_SKIP_SLURM=1 otherwise); an ASan+UBSan build runs the unit tests again. With clang (Debian's
-# clang-14) that build is also the fuzzing build, and every fuzz target then runs for
-# KERB_FUZZ_SECONDS (default 15) from its seed corpus; without clang it is a GCC build, unfuzzed.
+# clang-14) that build is also the fuzzing build, and every fuzz target then runs KERB_FUZZ_RUNS
+# inputs (default 5000) from its seed corpus and random seed 1, whatever the machine's speed;
+# without clang it is a GCC build, unfuzzed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -35,7 +36,7 @@ if [ "${KERB_SKIP_SANITIZE:-0}" != "1" ]; then
   fi
   (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -L unit -j"$(nproc)")
   if [ -n "$clang" ]; then
-    KERB_FUZZ_BUILD=build-asan scripts/fuzz.sh "${KERB_FUZZ_SECONDS:-15}"
+    KERB_FUZZ_BUILD=build-asan KERB_FUZZ_RUNS="${KERB_FUZZ_RUNS:-5000}" scripts/fuzz.sh
   fi
 fi
 echo "tests passed"
