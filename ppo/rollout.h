@@ -44,7 +44,7 @@ struct FinishedEpisode {
 
 class RolloutCollector {
  public:
-  RolloutCollector(const PpoConfig& cfg);
+  explicit RolloutCollector(const PpoConfig& cfg);
   RolloutCollector(const RolloutCollector&) = delete;
   RolloutCollector& operator=(const RolloutCollector&) = delete;
 
