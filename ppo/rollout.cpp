@@ -44,6 +44,7 @@ RolloutCollector::RolloutCollector(const PpoConfig& cfg) : cfg_(cfg) {
     norm_final_.assign(ob_ * N_, 0);
   }
   final_rows_.assign(ob_ * N_, 0);
+  final_values_.assign(N_, 0.f);
 }
 
 void RolloutCollector::reset(std::uint64_t seed) {
@@ -118,9 +119,8 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
     if (!truncated_envs_.empty()) {  // V(final observation) for the time-limit bootstrap
       const int n = static_cast<int>(truncated_envs_.size());
       for (int j = 0; j < n; ++j) std::memcpy(final_rows_.data() + j * ob_, final_obs(truncated_envs_[j]), ob_);
-      model.load_obs(final_rows_.data(), n);
-      model.forward(false);
-      for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = model.values()(j, 0);
+      values_of(final_rows_.data(), n, model, final_values_.data());
+      for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = final_values_[j];
     }
   }
   values_of(current_obs(), N_, model, out.last_values.data());

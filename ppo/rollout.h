@@ -85,8 +85,9 @@ class RolloutCollector {
   std::vector<double> disc_ret_;
   std::unique_ptr<ObsNormalizer> norm_;
   std::vector<std::uint8_t> norm_obs_, norm_final_;  // the normalised current and final observations
-  std::vector<int> truncated_envs_;
+  std::vector<int> truncated_envs_;  // this step's time-limited envs, their final observations and values
   std::vector<std::uint8_t> final_rows_;
+  std::vector<float> final_values_;
 };
 
 }  // namespace kerb::ppo

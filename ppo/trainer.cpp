@@ -42,16 +42,6 @@ using clock_type = std::chrono::steady_clock;
 namespace {
 volatile std::sig_atomic_t g_pause = 0;
 
-optim::AdamConfig adam_config(const PpoConfig& c) {
-  optim::AdamConfig a = optim::adam_preset(c.optimizer);
-  a.lr = c.lr;
-  if (c.beta1 >= 0) a.beta1 = c.beta1;
-  if (c.beta2 >= 0) a.beta2 = c.beta2;
-  if (c.eps > 0) a.eps = c.eps;
-  a.weight_decay = c.weight_decay;
-  return a;
-}
-
 double seconds(clock_type::time_point a, clock_type::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 }  // namespace
@@ -79,6 +69,7 @@ struct Trainer::Impl {
   std::vector<float> policy_before;
   clock_type::time_point start;
   double rollout_total = 0, learn_total = 0;  // seconds collecting and updating this session
+  double last_sps = 0;                        // the last update's agent steps per second
 
   Impl(PpoConfig c, std::string d, RunInfo i) : cfg(std::move(c)), dir(std::move(d)), info(std::move(i)) {}
 
@@ -203,7 +194,6 @@ struct Trainer::Impl {
     last_sps = rec.steps_per_s;
     return true;
   }
-  double last_sps = 0;
 
   int run(bool resume, long stop_after) {
     build();

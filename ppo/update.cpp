@@ -74,6 +74,16 @@ double explained_variance(const std::vector<float>& returns, const std::vector<f
 
 }  // namespace
 
+optim::AdamConfig adam_config(const PpoConfig& c) {
+  optim::AdamConfig a = optim::adam_preset(c.optimizer);
+  a.lr = c.lr;
+  if (c.beta1 >= 0) a.beta1 = c.beta1;
+  if (c.beta2 >= 0) a.beta2 = c.beta2;
+  if (c.eps > 0) a.eps = c.eps;
+  a.weight_decay = c.weight_decay;
+  return a;
+}
+
 UpdateStats ppo_update(Learner learner, Rollout& ro, const PpoConfig& cfg, long update_index, const UpdateHooks& hooks) {
   ActorCritic& model = learner.model;
   const std::size_t ob = ro.obs_bytes;

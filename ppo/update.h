@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "optim/adam.h"
 #include "optim/optimizer.h"
 #include "ppo/actor_critic.h"
 #include "ppo/config.h"
@@ -40,6 +41,10 @@ struct Learner {
   optim::Optimizer& opt;
   SamplingRng& rng;
 };
+
+// The Adam family member a config asks for: the optimizer's preset with the config's lr, betas,
+// eps and weight decay where set.
+optim::AdamConfig adam_config(const PpoConfig& cfg);
 
 // Updates learner.model from the rollout (whose GAE inputs the hooks may change). update_index
 // names the update in a non-finite report. Returns at the first non-finite loss or gradient with

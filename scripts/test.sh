@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds, and passes the tests: the Release build runs every label that is
-# not `slow` (`slurm` against a local one-node Slurm when run as root, skipped by
-# KERB_SKIP_SLURM=1 otherwise); an ASan+UBSan build runs the unit tests again. With clang (Debian's
+# not `slow` (`slurm` against a local one-node Slurm when run as root, left out otherwise); an ASan+UBSan build runs the unit tests again. With clang (Debian's
 # clang-14) that build is also the fuzzing build, and every fuzz target then runs KERB_FUZZ_RUNS
 # inputs (default 5000) from its seed corpus and random seed 1, whatever the machine's speed;
 # without clang it is a GCC build, unfuzzed.
@@ -14,10 +13,10 @@ if [ "$(id -u)" -eq 0 ]; then
   scripts/slurm-local.sh start
   trap 'scripts/slurm-local.sh stop' EXIT
 else
-  echo "test.sh: not root, so no local Slurm: the slurm tests are skipped (KERB_SKIP_SLURM=1)"
-  export KERB_SKIP_SLURM=1
+  echo "test.sh: not root, so no local Slurm: the slurm label is left out"
+  without=slow\|slurm
 fi
-(cd build && ctest --output-on-failure -LE slow -j"$(nproc)")
+(cd build && ctest --output-on-failure -LE "${without:-slow}" -j"$(nproc)")
 if [ "${KERB_SKIP_SANITIZE:-0}" != "1" ]; then
   clang=$(command -v clang++-14 || command -v clang++ || true)
   # A build directory configured with the other compiler is made again (CMake cannot switch one).

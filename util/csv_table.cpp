@@ -50,33 +50,38 @@ bool parse_row(const std::string& line, std::vector<double>& v) {
   return ok;
 }
 
-// The header and the last `tail` non-empty lines (all of them when tail is 0).
+// The header and the last `tail` non-empty lines (all of them when tail is 0). With a tail only the
+// end of the text is split: a progress poll reads a long run's updates.csv every few seconds.
 CsvTable parse_table(const std::string& path, std::size_t tail) {
-  std::istringstream f(util::read_file_or_gz(path));
+  const std::string text = util::read_file_or_gz(path);
   CsvTable t;
-  std::string line;
-  if (!std::getline(f, line)) return t;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) t.header.push_back(line);
-  std::vector<std::string> lines;
-  std::size_t first_line = 2;
-  while (std::getline(f, line))
-    if (!line.empty()) lines.push_back(line);
-  if (tail > 0 && lines.size() > tail + 1) {  // one more, in case the last was cut short
-    first_line += lines.size() - tail - 1;
-    lines.erase(lines.begin(), lines.end() - static_cast<std::ptrdiff_t>(tail + 1));
+  const std::size_t header_end = text.find('\n');  // the '\n' before the body
+  std::stringstream header(text.substr(0, header_end));
+  for (std::string cell; std::getline(header, cell, ',');) t.header.push_back(cell);
+  if (header_end == std::string::npos) return t;
+  // The '\n' before the first line to parse: for a tail, before the last tail + 1 non-empty lines
+  // (one more, in case the last was cut short).
+  std::size_t start = header_end;
+  for (std::size_t pos = text.size(), found = 0; tail > 0 && pos > header_end && found <= tail; pos = start) {
+    start = text.rfind('\n', pos - 1);
+    if (pos - start > 1) ++found;
   }
+  std::istringstream body(text.substr(start + 1));
+  std::size_t number = 2 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(start), '\n'));
+  std::vector<std::pair<std::size_t, std::string>> lines;
+  for (std::string line; std::getline(body, line); ++number)
+    if (!line.empty()) lines.emplace_back(number, line);
   std::vector<double> v;
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    const bool ok = parse_row(lines[i], v);
-    const bool last = i + 1 == lines.size();
+    const bool ok = parse_row(lines[i].second, v);
     if (v.size() != t.header.size() || !ok) {
-      if (last) break;  // a row cut short by a kill mid-append
-      throw std::runtime_error(path + ":" + std::to_string(first_line + i) + ": expected " +
+      if (i + 1 == lines.size()) break;  // a row cut short by a kill mid-append
+      throw std::runtime_error(path + ":" + std::to_string(lines[i].first) + ": expected " +
                                std::to_string(t.header.size()) + " numeric cells");
     }
     t.rows.push_back(v);
   }
-  if (tail > 0 && t.rows.size() > tail) t.rows.erase(t.rows.begin());
+  if (tail > 0 && t.rows.size() > tail) t.rows.erase(t.rows.begin(), t.rows.end() - static_cast<std::ptrdiff_t>(tail));
   return t;
 }
 

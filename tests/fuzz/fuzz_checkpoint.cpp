@@ -16,6 +16,7 @@
 #include "optim/adam.h"
 #include "ppo/checkpoint.h"
 #include "ppo/trainer.h"
+#include "ppo/update.h"
 #include "util/file_io.h"
 
 namespace fs = std::filesystem;
@@ -52,9 +53,7 @@ std::string resave(const std::string& from, const std::string& to) {
   std::deque<double> recent;
   ppo::RolloutCollector collector(cfg);
   ppo::ActorCritic model(collector.spec(), cfg);
-  optim::AdamConfig ac = optim::adam_preset(cfg.optimizer);
-  ac.lr = cfg.lr;
-  optim::Adam opt(model.params().size(), ac);
+  optim::Adam opt(model.params().size(), ppo::adam_config(cfg));
   const ppo::RunState s{cfg, counters, rng, recent, collector, model, opt};
   ppo::load_checkpoint(from, s);
   fs::create_directories(to);

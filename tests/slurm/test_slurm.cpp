@@ -2,7 +2,8 @@
 // through Slurm gives the local backend's curves bit for bit; cancelled and requeued tasks resume
 // from their checkpoints and end where an uninterrupted run ends; a driver killed mid-study attaches
 // again without submitting twice; a failing task is recorded; without sbatch or a controller the
-// error says so and nothing is written. Without a controller they fail, unless KERB_SKIP_SLURM=1 says to skip them.
+// error says so and nothing is written. Without a controller they fail; a machine that cannot run
+// Slurm leaves out the `slurm` label (scripts/test.sh does, when not root).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -40,10 +41,8 @@ bool slurm_up() {
   }
 }
 
-// Without a controller these tests fail (scripts/test.sh starts one); KERB_SKIP_SLURM=1 is the one
-// explicit way out, for a machine where Slurm cannot run (test.sh sets it when not root).
-#define REQUIRE_SLURM()                                                                        \
-  if (std::getenv("KERB_SKIP_SLURM")) GTEST_SKIP() << "KERB_SKIP_SLURM is set";                \
+// Without a controller these tests fail (scripts/test.sh starts one).
+#define REQUIRE_SLURM() \
   ASSERT_TRUE(slurm_up()) << "no Slurm controller answers; start one with scripts/slurm-local.sh start"
 
 std::string study_text(const std::string& out, const std::string& backend, long budget, int seeds,

@@ -31,6 +31,12 @@ std::string load_error(ActorCritic& m, const std::string& blob) {
   return "";
 }
 
+std::string weights_of(const ActorCritic& m) {
+  std::ostringstream out;
+  m.save_weights(out);
+  return out.str();
+}
+
 void expect_same_params(ActorCritic& a, ActorCritic& b) {
   ASSERT_EQ(a.params().size(), b.params().size());
   for (std::size_t i = 0; i < a.params().size(); ++i) ASSERT_EQ(a.params()[i], b.params()[i]) << i;
@@ -41,9 +47,7 @@ void expect_same_params(ActorCritic& a, ActorCritic& b) {
 TEST(ModelWeights, RoundTripsExactly) {
   kerb::env::Pendulum p;
   ActorCritic a(p.spec(), mlp({8, 6}, 1)), b(p.spec(), mlp({8, 6}, 2));
-  std::ostringstream out;
-  a.save_weights(out);
-  ASSERT_EQ(load_error(b, out.str()), "");
+  ASSERT_EQ(load_error(b, weights_of(a)), "");
   expect_same_params(a, b);
 }
 
@@ -52,10 +56,8 @@ TEST(ModelWeights, AnotherShapeWithTheSameParameterCountIsRefused) {
   // Hidden layers (8, 6) and (18, 1) both make 187 parameters on Pendulum's 3 inputs.
   ActorCritic a(p.spec(), mlp({8, 6}, 1)), b(p.spec(), mlp({18, 1}, 2));
   ASSERT_EQ(a.params().size(), b.params().size());
-  std::ostringstream out;
-  a.save_weights(out);
   const std::vector<float> before(b.params().begin(), b.params().end());
-  const std::string err = load_error(b, out.str());
+  const std::string err = load_error(b, weights_of(a));
   EXPECT_NE(err.find("policy trunk"), std::string::npos) << err;
   EXPECT_NE(err.find("linear(3->8)"), std::string::npos) << err;
   EXPECT_NE(err.find("linear(3->18)"), std::string::npos) << err;
@@ -65,9 +67,7 @@ TEST(ModelWeights, AnotherShapeWithTheSameParameterCountIsRefused) {
 TEST(ModelWeights, TruncatedAndCorruptedFilesAreRefused) {
   kerb::env::Pendulum p;
   ActorCritic a(p.spec(), mlp({8, 6}, 1)), b(p.spec(), mlp({8, 6}, 2));
-  std::ostringstream out;
-  a.save_weights(out);
-  const std::string blob = out.str();
+  const std::string blob = weights_of(a);
   EXPECT_NE(load_error(b, blob.substr(0, blob.size() - 3)).find("truncated"), std::string::npos);
   EXPECT_NE(load_error(b, blob.substr(0, 20)).find("truncated"), std::string::npos);
   std::string flipped = blob;
