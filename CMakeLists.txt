@@ -34,6 +34,7 @@ add_subdirectory(util)
 add_subdirectory(env)
 add_subdirectory(optim)
 add_subdirectory(ppo)
+add_subdirectory(dqn)
 add_subdirectory(studies)
 
 if(KERB_BUILD_TESTS)

@@ -1,5 +1,5 @@
 # `cmake --install`: the libraries (exported as Kerb::util, Kerb::env, Kerb::optim, Kerb::nn, Kerb::ppo,
-# Kerb::studies), their headers under include/kerb/, the commands, the data files under
+# Kerb::dqn, Kerb::studies), their headers under include/kerb/, the commands, the data files under
 # share/kerb/ (MuJoCo models, PPO recipes, study files), and KerbConfig.cmake with its version
 # file; and `cpack -G DEB`, a Debian package that depends on the Debian packages Kerb uses.
 include(CMakePackageConfigHelpers)
@@ -7,17 +7,17 @@ include(CMakePackageConfigHelpers)
 set(KERB_INSTALL_CMAKE ${CMAKE_INSTALL_LIBDIR}/cmake/Kerb)
 set(KERB_INSTALL_DATA ${CMAKE_INSTALL_DATADIR}/kerb)
 
-foreach(t util env optim nn ppo studies)
+foreach(t util env optim nn ppo dqn studies)
   set_target_properties(kerb_${t} PROPERTIES EXPORT_NAME ${t})
 endforeach()
-install(TARGETS kerb_util kerb_env kerb_optim kerb_nn kerb_ppo kerb_studies kerb_flags EXPORT KerbTargets
+install(TARGETS kerb_util kerb_env kerb_optim kerb_nn kerb_ppo kerb_dqn kerb_studies kerb_flags EXPORT KerbTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kerb)
 install(EXPORT KerbTargets NAMESPACE Kerb:: DESTINATION ${KERB_INSTALL_CMAKE})
-install(TARGETS ppo-train ppo-eval study carracing locomotion RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ppo-train ppo-eval dqn-train dqn-eval study carracing locomotion RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-foreach(dir util env optim ppo studies)
+foreach(dir util env optim ppo dqn studies)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kerb/${dir}
     FILES_MATCHING PATTERN "*.h" PATTERN "tools" EXCLUDE PATTERN "apps" EXCLUDE)
 endforeach()

@@ -1,5 +1,5 @@
 # kerb_env: the environments. Knows nothing of learning.
-#   core/       the Env interface, numpy's random stream, vector envs, videos
+#   core/       the Env interface, numpy's random stream, vector envs, scoring episodes, videos
 #   carracing/  CarRacing-v3 (track, Box2D car and contacts, rasteriser) and the report's pixel pipeline
 #   pendulum/   Pendulum-v1
 #   mujoco/     Gymnasium's v4 locomotion tasks on MuJoCo 2.2.2, with Kerb's own model files
@@ -10,6 +10,7 @@ add_library(kerb_env
   core/ziggurat_tables.cpp
   core/data_dir.cpp
   core/vector_env.cpp
+  core/episodes.cpp
   core/video.cpp
   core/gif_palette.cpp
   carracing/track.cpp

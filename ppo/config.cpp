@@ -1,22 +1,12 @@
 #include "ppo/config.h"
 
 #include <algorithm>
-#include <charconv>
-#include <limits>
-#include <type_traits>
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "env/core/data_dir.h"
 #include "env/mujoco/locomotion.h"
+#include "util/config_registry.h"
 
 namespace kerb::ppo {
 namespace {
@@ -28,236 +18,75 @@ bool listed(const std::vector<std::string>& names, const std::string& name) {
 // The config holds a task's canonical name only, so run directories and study files name it one way.
 bool is_locomotion(const std::string& env) { return listed(env::locomotion_task_names(), env); }
 
-struct Binding {
-  KeyInfo info;
-  std::function<void(PpoConfig&, const std::string&)> set;
-  std::function<std::string(const PpoConfig&)> get;
-};
-
-[[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& want) {
-  throw std::invalid_argument("config key '" + key + "': '" + value + "' is not " + want);
-}
-
-double parse_double(const std::string& k, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument("");
-    return d;
-  } catch (const std::exception&) {
-    bad(k, v, "a number");
-  }
-}
-// An integer key's value: a plain integer (exact), or a whole number in scientific notation (2e6);
-// `_` separators allowed. A value outside T's range is an error naming the key and the range,
-// never a silent wrap or clamp.
-template <class T>
-T parse_int(const std::string& k, const std::string& v) {
-  std::string t = v;
-  t.erase(std::remove(t.begin(), t.end(), '_'), t.end());
-  using Wide = std::conditional_t<std::is_signed_v<T>, long long, unsigned long long>;
-  const auto range = [&] {
-    return fmt::format("'{}' is outside what the key can hold, [{}, {}]", v, std::numeric_limits<T>::min(),
-                       std::numeric_limits<T>::max());
-  };
-  Wide w = 0;
-  const char* end = t.data() + t.size();
-  const auto [ptr, ec] = std::from_chars(t.data(), end, w);
-  if (!t.empty() && ptr == end && ec == std::errc()) {
-    if (w < static_cast<Wide>(std::numeric_limits<T>::min()) || w > static_cast<Wide>(std::numeric_limits<T>::max()))
-      throw std::invalid_argument("config key '" + k + "': " + range());
-    return static_cast<T>(w);
-  }
-  if (ec == std::errc::result_out_of_range && ptr == end) throw std::invalid_argument("config key '" + k + "': " + range());
-  double d = 0;
-  try {
-    std::size_t used = 0;
-    d = std::stod(t, &used);  // 2e6
-    if (used != t.size()) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    bad(k, v, "an integer");
-  }
-  if (!std::isfinite(d) || d != std::floor(d)) bad(k, v, "an integer");
-  if (d < static_cast<double>(std::numeric_limits<T>::min()) || d >= std::ldexp(1.0, std::numeric_limits<T>::digits))
-    throw std::invalid_argument("config key '" + k + "': " + range());
-  return static_cast<T>(d);
-}
-bool parse_bool(const std::string& k, const std::string& v) {
-  if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
-  if (v == "false" || v == "0" || v == "no" || v == "off") return false;
-  bad(k, v, "true or false");
-}
-std::string fmt_double(double d) {
-  std::ostringstream ss;
-  ss.precision(10);
-  ss << d;
-  return ss.str();
-}
-
-#define KERB_D(name, doc) \
-  {{#name, "float", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_double(#name, v); }, \
-   [](const PpoConfig& c) { return fmt_double(c.name); }}
-#define KERB_I(name, doc) \
-  {{#name, "int", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_int<decltype(c.name)>(#name, v); }, \
-   [](const PpoConfig& c) { return std::to_string(c.name); }}
-#define KERB_B(name, doc) \
-  {{#name, "bool", doc}, [](PpoConfig& c, const std::string& v) { c.name = parse_bool(#name, v); }, \
-   [](const PpoConfig& c) { return std::string(c.name ? "true" : "false"); }}
-#define KERB_S(name, doc) \
-  {{#name, "string", doc}, [](PpoConfig& c, const std::string& v) { c.name = v; }, \
-   [](const PpoConfig& c) { return c.name; }}
-
-const std::vector<Binding>& bindings() {
-  static const std::vector<Binding> b = {
-      KERB_S(env, "task: carracing | pendulum | hopper | walker2d | halfcheetah | ant"),
-      KERB_B(continuous, "carracing: continuous actions (false: the 5 discrete actions)"),
-      KERB_I(seed, "run seed: network init, sampling, training tracks seed+i+k*num_envs"),
-      KERB_I(total_steps, "agent steps to train, over all envs"),
-      KERB_I(num_envs, "parallel envs"),
-      KERB_I(threads, "threads: envs step in parallel, and from 2 each minibatch is split in two halves computed side by side"),
-      KERB_I(frame_skip, "carracing: frames per agent step"),
-      KERB_I(frame_stack, "carracing: stacked 84x84 frames"),
-      KERB_I(zoom_frames, "carracing: no-op frames skipped at reset"),
-      KERB_D(floor_friction, "MuJoCo tasks: the floor's friction (scales every geom's sliding friction; 1 = the model's)"),
-      KERB_I(friction_change_every, "MuJoCo tasks: draw a new floor friction every N steps of each env, at its next reset (0 off; Dohare's SlipperyAnt: 2000000)"),
-      KERB_D(friction_low, "MuJoCo tasks: lower end of the log-uniform friction draw"),
-      KERB_D(friction_high, "MuJoCo tasks: upper end of the log-uniform friction draw"),
-      KERB_I(no_progress_steps, "training aid: end an episode after N agent steps without a new tile (0 off)"),
-      KERB_D(grass_penalty, "training aid: reward penalty per agent step on grass (0 off)"),
-      KERB_I(rollout_steps, "steps per env per update"),
-      KERB_I(epochs, "passes over each rollout"),
-      KERB_I(minibatches, "minibatches per epoch"),
-      KERB_D(gamma, "discount"),
-      KERB_D(gae_lambda, "GAE lambda"),
-      KERB_D(clip, "PPO ratio clip"),
-      KERB_B(clip_value, "clip the value loss around the old values"),
-      KERB_D(value_coef, "value loss weight"),
-      KERB_D(entropy_coef, "entropy bonus weight"),
-      KERB_D(max_grad_norm, "global gradient-norm clip (0 off)"),
-      KERB_D(target_kl, "stop the update's epochs when approx KL exceeds this (0 off)"),
-      KERB_B(norm_adv, "normalise advantages (to mean 0, std 1)"),
-      KERB_S(norm_adv_over, "what advantages are normalised over: minibatch (CleanRL) | batch (the rollout, Dohare's)"),
-      KERB_B(scale_rewards, "divide rewards by the running std of discounted returns"),
-      KERB_D(reward_clip, "clip the (scaled) learner's reward to [-c, c] (0 off)"),
-      KERB_B(norm_obs, "normalise float observations by a running mean and variance (saved with the model)"),
-      KERB_D(obs_clip, "clip normalised observations to [-c, c]"),
-      KERB_S(distribution, "continuous policy: gaussian (clipped outside) | tanh_gaussian (squashed)"),
-      KERB_D(log_std_init, "initial log std of the Gaussian policy"),
-      KERB_S(trunk, "network trunk: nature (CNN) | mlp"),
-      KERB_D(cnn_width, "nature CNN channel multiplier (0.5 = half width)"),
-      KERB_I(hidden, "nature CNN fully connected width"),
-      {{"mlp_hidden", "int list", "mlp trunk hidden sizes, e.g. 64,64"},
-       [](PpoConfig& c, const std::string& v) {
-         c.mlp_hidden.clear();
-         std::stringstream ss(v);
-         std::string cell;
-         while (std::getline(ss, cell, ',')) {
-           cell.erase(std::remove_if(cell.begin(), cell.end(), [](char ch) { return ch == ' ' || ch == '[' || ch == ']'; }), cell.end());
-           if (!cell.empty()) c.mlp_hidden.push_back(parse_int<int>("mlp_hidden", cell));
-         }
-       },
-       [](const PpoConfig& c) {
-         std::string s = "[";
-         for (std::size_t i = 0; i < c.mlp_hidden.size(); ++i) s += (i ? ", " : "") + std::to_string(c.mlp_hidden[i]);
-         return s + "]";
-       }},
-      KERB_S(activation, "mlp trunk activation: tanh | relu"),
-      KERB_S(init, "weight init: orthogonal (CleanRL's gains) | lecun (N(0, 1/fan_in), zero bias)"),
-      KERB_B(shared_trunk, "one trunk for policy and value (false: two)"),
-      KERB_S(optimizer, "adam | adam_ppo | nonstationary_adam"),
-      KERB_D(lr, "learning rate"),
-      KERB_S(lr_schedule, "constant | linear | cosine"),
-      KERB_D(beta1, "Adam beta1 (negative: the preset's)"),
-      KERB_D(beta2, "Adam beta2 (negative: the preset's)"),
-      KERB_D(eps, "Adam eps (negative: the preset's)"),
-      KERB_D(weight_decay, "Adam L2 weight decay"),
-      KERB_I(eval_every, "evaluate every N agent steps (0: only at the end)"),
-      KERB_I(eval_episodes, "episodes per evaluation (held-out tracks or reset seeds)"),
-      KERB_I(eval_seed, "first held-out evaluation seed"),
-      KERB_I(checkpoint_every, "checkpoint every N agent steps"),
-      KERB_S(fault, "deliberate breakage for the collapse tests: none | flip_advantage | no_truncation_bootstrap"),
-  };
-  return b;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> d(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t prev = d[0];
-    d[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cur = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      prev = cur;
-    }
-  }
-  return d[b.size()];
+const util::KeyRegistry<PpoConfig>& registry() {
+  static const util::KeyRegistry<PpoConfig> r({
+      KERB_KEY_STRING(PpoConfig, env, "task: carracing | pendulum | hopper | walker2d | halfcheetah | ant"),
+      KERB_KEY_BOOL(PpoConfig, continuous, "carracing: continuous actions (false: the 5 discrete actions)"),
+      KERB_KEY_INT(PpoConfig, seed, "run seed: network init, sampling, training tracks seed+i+k*num_envs"),
+      KERB_KEY_INT(PpoConfig, total_steps, "agent steps to train, over all envs"),
+      KERB_KEY_INT(PpoConfig, num_envs, "parallel envs"),
+      KERB_KEY_INT(PpoConfig, threads, "threads: envs step in parallel, and from 2 each minibatch is split in two halves computed side by side"),
+      KERB_KEY_INT(PpoConfig, frame_skip, "carracing: frames per agent step"),
+      KERB_KEY_INT(PpoConfig, frame_stack, "carracing: stacked 84x84 frames"),
+      KERB_KEY_INT(PpoConfig, zoom_frames, "carracing: no-op frames skipped at reset"),
+      KERB_KEY_FLOAT(PpoConfig, floor_friction, "MuJoCo tasks: the floor's friction (scales every geom's sliding friction; 1 = the model's)"),
+      KERB_KEY_INT(PpoConfig, friction_change_every, "MuJoCo tasks: draw a new floor friction every N steps of each env, at its next reset (0 off; Dohare's SlipperyAnt: 2000000)"),
+      KERB_KEY_FLOAT(PpoConfig, friction_low, "MuJoCo tasks: lower end of the log-uniform friction draw"),
+      KERB_KEY_FLOAT(PpoConfig, friction_high, "MuJoCo tasks: upper end of the log-uniform friction draw"),
+      KERB_KEY_INT(PpoConfig, no_progress_steps, "training aid: end an episode after N agent steps without a new tile (0 off)"),
+      KERB_KEY_FLOAT(PpoConfig, grass_penalty, "training aid: reward penalty per agent step on grass (0 off)"),
+      KERB_KEY_INT(PpoConfig, rollout_steps, "steps per env per update"),
+      KERB_KEY_INT(PpoConfig, epochs, "passes over each rollout"),
+      KERB_KEY_INT(PpoConfig, minibatches, "minibatches per epoch"),
+      KERB_KEY_FLOAT(PpoConfig, gamma, "discount"),
+      KERB_KEY_FLOAT(PpoConfig, gae_lambda, "GAE lambda"),
+      KERB_KEY_FLOAT(PpoConfig, clip, "PPO ratio clip"),
+      KERB_KEY_BOOL(PpoConfig, clip_value, "clip the value loss around the old values"),
+      KERB_KEY_FLOAT(PpoConfig, value_coef, "value loss weight"),
+      KERB_KEY_FLOAT(PpoConfig, entropy_coef, "entropy bonus weight"),
+      KERB_KEY_FLOAT(PpoConfig, max_grad_norm, "global gradient-norm clip (0 off)"),
+      KERB_KEY_FLOAT(PpoConfig, target_kl, "stop the update's epochs when approx KL exceeds this (0 off)"),
+      KERB_KEY_BOOL(PpoConfig, norm_adv, "normalise advantages (to mean 0, std 1)"),
+      KERB_KEY_STRING(PpoConfig, norm_adv_over, "what advantages are normalised over: minibatch (CleanRL) | batch (the rollout, Dohare's)"),
+      KERB_KEY_BOOL(PpoConfig, scale_rewards, "divide rewards by the running std of discounted returns"),
+      KERB_KEY_FLOAT(PpoConfig, reward_clip, "clip the (scaled) learner's reward to [-c, c] (0 off)"),
+      KERB_KEY_BOOL(PpoConfig, norm_obs, "normalise float observations by a running mean and variance (saved with the model)"),
+      KERB_KEY_FLOAT(PpoConfig, obs_clip, "clip normalised observations to [-c, c]"),
+      KERB_KEY_STRING(PpoConfig, distribution, "continuous policy: gaussian (clipped outside) | tanh_gaussian (squashed)"),
+      KERB_KEY_FLOAT(PpoConfig, log_std_init, "initial log std of the Gaussian policy"),
+      KERB_KEY_STRING(PpoConfig, trunk, "network trunk: nature (CNN) | mlp"),
+      KERB_KEY_FLOAT(PpoConfig, cnn_width, "nature CNN channel multiplier (0.5 = half width)"),
+      KERB_KEY_INT(PpoConfig, hidden, "nature CNN fully connected width"),
+      KERB_KEY_INT_LIST(PpoConfig, mlp_hidden, "mlp trunk hidden sizes, e.g. 64,64"),
+      KERB_KEY_STRING(PpoConfig, activation, "mlp trunk activation: tanh | relu"),
+      KERB_KEY_STRING(PpoConfig, init, "weight init: orthogonal (CleanRL's gains) | lecun (N(0, 1/fan_in), zero bias)"),
+      KERB_KEY_BOOL(PpoConfig, shared_trunk, "one trunk for policy and value (false: two)"),
+      KERB_KEY_STRING(PpoConfig, optimizer, "adam | adam_ppo | nonstationary_adam"),
+      KERB_KEY_FLOAT(PpoConfig, lr, "learning rate"),
+      KERB_KEY_STRING(PpoConfig, lr_schedule, "constant | linear | cosine"),
+      KERB_KEY_FLOAT(PpoConfig, beta1, "Adam beta1 (negative: the preset's)"),
+      KERB_KEY_FLOAT(PpoConfig, beta2, "Adam beta2 (negative: the preset's)"),
+      KERB_KEY_FLOAT(PpoConfig, eps, "Adam eps (negative: the preset's)"),
+      KERB_KEY_FLOAT(PpoConfig, weight_decay, "Adam L2 weight decay"),
+      KERB_KEY_INT(PpoConfig, eval_every, "evaluate every N agent steps (0: only at the end)"),
+      KERB_KEY_INT(PpoConfig, eval_episodes, "episodes per evaluation (held-out tracks or reset seeds)"),
+      KERB_KEY_INT(PpoConfig, eval_seed, "first held-out evaluation seed"),
+      KERB_KEY_INT(PpoConfig, checkpoint_every, "checkpoint every N agent steps"),
+      KERB_KEY_STRING(PpoConfig, fault, "deliberate breakage for the collapse tests: none | flip_advantage | no_truncation_bootstrap"),
+  });
+  return r;
 }
 
 }  // namespace
 
-const std::vector<KeyInfo>& config_keys() {
-  static const std::vector<KeyInfo> keys = [] {
-    std::vector<KeyInfo> k;
-    for (const auto& b : bindings()) k.push_back(b.info);
-    return k;
-  }();
-  return keys;
-}
+const std::vector<KeyInfo>& config_keys() { return registry().keys(); }
 
-void set_key(PpoConfig& cfg, const std::string& key, const std::string& value) {
-  for (const auto& b : bindings())
-    if (b.info.name == key) return b.set(cfg, value);
-  std::string best;
-  std::size_t best_d = 1000;
-  for (const auto& b : bindings()) {
-    const std::size_t d = edit_distance(key, b.info.name);
-    if (d < best_d) best_d = d, best = b.info.name;
-  }
-  throw std::invalid_argument("unknown config key '" + key + "'" +
-                              (best_d <= 3 ? "; did you mean '" + best + "'?" : "; see --print-config for the keys"));
-}
+void set_key(PpoConfig& cfg, const std::string& key, const std::string& value) { registry().set(cfg, key, value); }
 
-std::string get_key(const PpoConfig& cfg, const std::string& key) {
-  for (const auto& b : bindings())
-    if (b.info.name == key) return b.get(cfg);
-  throw std::invalid_argument("unknown config key '" + key + "'");
-}
+std::string get_key(const PpoConfig& cfg, const std::string& key) { return registry().get(cfg, key); }
 
 void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  if (root.IsNull()) return;
-  if (!root.IsMap()) throw std::invalid_argument(source + ": a run config is a mapping of key: value");
-  for (const auto& kv : root) {
-    const int line = kv.first.Mark().line + 1;
-    if (!kv.first.IsScalar())
-      throw std::invalid_argument(source + ":" + std::to_string(line) + ": a key must be a plain name (key: value)");
-    const std::string key = kv.first.as<std::string>();
-    std::string value;
-    if (kv.second.IsSequence()) {
-      for (const auto& item : kv.second) {
-        if (!item.IsScalar())
-          throw std::invalid_argument(source + ":" + std::to_string(item.Mark().line + 1) + ": '" + key +
-                                      "' lists something that is not a plain value; write it as [a, b, ...]");
-        value += (value.empty() ? "" : ",") + item.as<std::string>();
-      }
-    } else if (kv.second.IsScalar()) {
-      value = kv.second.as<std::string>();
-    } else {
-      throw std::invalid_argument(source + ":" + std::to_string(line) + ": '" + key + "' needs a value");
-    }
-    try {
-      set_key(cfg, key, value);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(source + ":" + std::to_string(line) + ": " + e.what());
-    }
-  }
+  registry().apply_yaml_text(cfg, text, source);
 }
 
 std::vector<std::string> recipe_names() { return {"cleanrl", "dohare"}; }
@@ -275,13 +104,7 @@ std::string resolve_config_path(const std::string& arg) {
   throw std::invalid_argument("cannot open config file '" + arg + "' (nor is it a recipe: cleanrl, dohare)");
 }
 
-void apply_yaml_file(PpoConfig& cfg, const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::invalid_argument("cannot open config file '" + path + "'");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  apply_yaml_text(cfg, ss.str(), path);
-}
+void apply_yaml_file(PpoConfig& cfg, const std::string& path) { registry().apply_yaml_file(cfg, path); }
 
 void validate(const PpoConfig& c) {
   auto need = [](bool ok, const std::string& key, const std::string& what) {
@@ -348,11 +171,7 @@ void validate(const PpoConfig& c) {
   need(c.env != "carracing" || c.trunk == "nature", "trunk", "must be nature for carracing (pixels)");
 }
 
-std::string to_yaml(const PpoConfig& cfg) {
-  std::string out;
-  for (const auto& b : bindings()) out += b.info.name + ": " + b.get(cfg) + "\n";
-  return out;
-}
+std::string to_yaml(const PpoConfig& cfg) { return registry().to_yaml(cfg); }
 
 PpoConfig defaults_for(const std::string& env, bool continuous) {
   PpoConfig c;

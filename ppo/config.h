@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "util/config_registry.h"
+
 namespace kerb::ppo {
 
 struct PpoConfig {
@@ -77,9 +79,7 @@ struct PpoConfig {
 };
 
 // One line per key: name, type and doc, in print order.
-struct KeyInfo {
-  std::string name, type, doc;
-};
+using KeyInfo = util::KeyInfo;
 const std::vector<KeyInfo>& config_keys();
 
 // Sets one key from its text form. Throws std::invalid_argument naming the key.

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "env/carracing/carracing_agent_env.h"
+#include "env/core/episodes.h"
 #include "env/core/video.h"
 #include "env/mujoco/locomotion_env.h"
 #include "env/mujoco/offscreen.h"
@@ -14,23 +15,6 @@
 
 namespace kerb::ppo {
 
-
-double EvalResult::mean() const {
-  double s = 0;
-  for (double r : returns) s += r;
-  return returns.empty() ? 0 : s / returns.size();
-}
-double EvalResult::std() const {
-  if (returns.size() < 2) return 0;
-  const double m = mean();
-  double s = 0;
-  for (double r : returns) s += (r - m) * (r - m);
-  return std::sqrt(s / returns.size());
-}
-double EvalResult::lap_rate() const {
-  if (lap_finished.empty()) return 0;
-  return static_cast<double>(std::count(lap_finished.begin(), lap_finished.end(), true)) / lap_finished.size();
-}
 
 std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
   if (cfg.env == "pendulum") return std::make_unique<env::Pendulum>(200);
@@ -90,47 +74,48 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
   auto e = make_env(cfg, true);
   const env::EnvSpec& spec = e->spec();
   const PolicyHead& head = model.head();
-  std::vector<std::uint8_t> obs(spec.obs_bytes()), seen(norm ? spec.obs_bytes() : 0);
-  std::vector<float> u(head.action_width()), env_act(head.action_width());
-  EvalResult res;
-  for (int ep = 0; ep < episodes; ++ep) {
-    const std::uint64_t seed = seed_base + static_cast<std::uint64_t>(ep);
-    e->reset(seed, obs.data());
-    std::unique_ptr<env::VideoRecorder> rec;
-    std::unique_ptr<env::OffscreenRenderer> robot_camera;
-    auto* car = dynamic_cast<env::CarRacingEnv*>(e.get());
-    auto* robot = dynamic_cast<env::LocomotionEnv*>(e.get());
-    if (ep == 0 && !video.empty() && car)
-      rec = std::make_unique<env::VideoRecorder>(video, env::kVideoW, env::kVideoH, 50.0 / cfg.frame_skip);
-    if (ep == 0 && !video.empty() && robot) {
-      robot_camera = std::make_unique<env::OffscreenRenderer>(robot->task().mutable_model(), env::kRobotVideoSize,
-                                                              env::kRobotVideoSize);
-      rec = std::make_unique<env::VideoRecorder>(video, env::kRobotVideoSize, env::kRobotVideoSize, 1.0 / robot->task().dt());
-    }
-    while (true) {
-      if (norm) norm->normalize(reinterpret_cast<const float*>(obs.data()), reinterpret_cast<float*>(seen.data()));
-      model.load_obs(norm ? seen.data() : obs.data(), 1);
-      model.forward(false);
-      const float* row = model.policy_out().row(0).data();
-      if (stochastic)
-        head.sample(row, model.log_std().data(), rng, u.data());
-      else
-        head.mode(row, u.data());
-      head.env_action(u.data(), env_act.data());
-      const env::EnvStep r = e->step(env_act.data(), obs.data());
-      if (rec && car) rec->add(car->car_racing().render_frame());
-      if (rec && robot) rec->add(robot_camera->render(robot->task().mutable_data(), env::chase_camera(robot->task().config().task)));
-      if (r.episode_done) {
-        res.returns.push_back(r.episode_return);
-        res.lengths.push_back(r.episode_length);
-        res.lap_finished.push_back(r.lap_finished.value_or(false));
-        res.seeds.push_back(seed);
-        break;
+  std::vector<std::uint8_t> seen(norm ? spec.obs_bytes() : 0);
+  std::vector<float> u(head.action_width());
+  const env::ActFn act = [&](const std::uint8_t* obs, float* action) {
+    if (norm) norm->normalize(reinterpret_cast<const float*>(obs), reinterpret_cast<float*>(seen.data()));
+    model.load_obs(norm ? seen.data() : obs, 1);
+    model.forward(false);
+    const float* row = model.policy_out().row(0).data();
+    if (stochastic)
+      head.sample(row, model.log_std().data(), rng, u.data());
+    else
+      head.mode(row, u.data());
+    head.env_action(u.data(), action);
+  };
+  // The first episode on video, from the car's camera or a chase camera on the robot.
+  std::unique_ptr<env::VideoRecorder> rec;
+  std::unique_ptr<env::OffscreenRenderer> robot_camera;
+  auto* car = dynamic_cast<env::CarRacingEnv*>(e.get());
+  auto* robot = dynamic_cast<env::LocomotionEnv*>(e.get());
+  env::EpisodeObserver observer;
+  if (!video.empty() && (car || robot)) {
+    observer.on_start = [&](int ep) {
+      if (ep != 0) return;
+      if (car) {
+        rec = std::make_unique<env::VideoRecorder>(video, env::kVideoW, env::kVideoH, 50.0 / cfg.frame_skip);
+      } else {
+        robot_camera = std::make_unique<env::OffscreenRenderer>(robot->task().mutable_model(), env::kRobotVideoSize,
+                                                                env::kRobotVideoSize);
+        rec = std::make_unique<env::VideoRecorder>(video, env::kRobotVideoSize, env::kRobotVideoSize,
+                                                   1.0 / robot->task().dt());
       }
-    }
-    if (rec) rec->close();
+    };
+    observer.on_step = [&](int) {
+      if (!rec) return;
+      if (car) rec->add(car->car_racing().render_frame());
+      if (robot) rec->add(robot_camera->render(robot->task().mutable_data(), env::chase_camera(robot->task().config().task)));
+    };
+    observer.on_end = [&](int) {
+      if (rec) rec->close();
+      rec.reset();
+    };
   }
-  return res;
+  return env::play_episodes(*e, episodes, seed_base, act, observer);
 }
 
 }  // namespace kerb::ppo

@@ -9,21 +9,14 @@
 #include <vector>
 
 #include "env/core/env.h"
+#include "env/core/episodes.h"
 #include "ppo/actor_critic.h"
 #include "ppo/config.h"
 #include "ppo/obs_normalizer.h"
 
 namespace kerb::ppo {
 
-struct EvalResult {
-  std::vector<double> returns;
-  std::vector<int> lengths;
-  std::vector<bool> lap_finished;
-  std::vector<std::uint64_t> seeds;
-  double mean() const;
-  double std() const;
-  double lap_rate() const;
-};
+using EvalResult = env::EpisodeScores;
 
 // The training env of a config (with its training aids) or the evaluation env (without).
 std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation);

@@ -4,7 +4,6 @@
 // episodes.csv (training episodes, true return), eval.csv (the learning curve on held-out
 // episodes) and curve.png. Every line is appended as it happens; a resume first cuts the files back
 // to the checkpoint's update, so a resumed run's files equal an uninterrupted run's.
-#include <chrono>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -14,6 +13,7 @@
 #include "ppo/plasticity.h"
 #include "ppo/rollout.h"
 #include "ppo/update.h"
+#include "util/run_files.h"
 
 namespace kerb::ppo {
 
@@ -54,15 +54,6 @@ class RunLog {
   std::size_t policy_layers_, value_layers_;
 };
 
-// The periodic progress line: a bar on a terminal, a plain line every 10 s in a log.
-class Progress {
- public:
-  explicit Progress(long total_steps) : total_(total_steps), last_(std::chrono::steady_clock::now()) {}
-  void print(long step, double steps_per_s, double recent_return, double last_eval, bool force);
-
- private:
-  long total_;
-  std::chrono::steady_clock::time_point last_;
-};
+using util::Progress;
 
 }  // namespace kerb::ppo

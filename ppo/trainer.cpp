@@ -40,13 +40,9 @@ namespace kerb::ppo {
 using clock_type = std::chrono::steady_clock;
 
 namespace {
-volatile std::sig_atomic_t g_pause = 0;
-
 double seconds(clock_type::time_point a, clock_type::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 }  // namespace
-
-void request_pause() { g_pause = 1; }
 
 struct Trainer::Impl {
   PpoConfig cfg;
@@ -226,7 +222,7 @@ struct Trainer::Impl {
       }
       progress.print(counters.global_step, last_sps, recent_return(), counters.last_eval, false);
       const bool more = counters.update < num_updates;
-      if (g_pause && more) {
+      if (util::pause_requested() && more) {
         checkpoint();
         std::cout << fmt::format("\nppo-train: paused by a signal at step {}, checkpointed; continue with --resume {}\n",
                                  counters.global_step, dir);

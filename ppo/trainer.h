@@ -12,14 +12,14 @@
 #include <string>
 
 #include "ppo/config.h"
+#include "util/pause.h"
 
 namespace kerb::ppo {
 
-// Asks a running Trainer to stop at the end of its current update, checkpoint, and return
-// kExitPaused; --resume then continues exactly. Async-signal-safe: ppo-train calls it from its
-// SIGINT, SIGTERM and SIGUSR1 handlers (Slurm sends one before a time limit, a requeue or a cancel).
-void request_pause();
-constexpr int kExitPaused = 75;  // EX_TEMPFAIL: checkpointed but not finished
+// A running Trainer stops at the end of its current update after a request_pause() (ppo-train's
+// signal handlers call it), checkpoints, and returns kExitPaused; --resume then continues exactly.
+using util::kExitPaused;
+using util::request_pause;
 
 struct RunInfo {
   std::string command;  // how the run was started, for run.json

@@ -101,3 +101,11 @@ gtest_discover_tests(kerb_slurm_tests PROPERTIES LABELS slurm RUN_SERIAL TRUE DI
 # cmake --install into a temporary prefix, then tests/consumer built with find_package(Kerb).
 add_test(NAME install.consumer COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-install.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(install.consumer PROPERTIES LABELS install)
+
+add_executable(kerb_dqn_tests unit/dqn/test_sum_tree.cpp unit/dqn/test_replay.cpp unit/dqn/test_learner.cpp
+  unit/dqn/test_training.cpp)
+target_link_libraries(kerb_dqn_tests PRIVATE kerb_dqn kerb_flags GTest::gtest_main)
+target_compile_definitions(kerb_dqn_tests PRIVATE KERB_DQN_TRAIN_BIN="$<TARGET_FILE:dqn-train>"
+  KERB_DQN_EVAL_BIN="$<TARGET_FILE:dqn-eval>")
+add_dependencies(kerb_dqn_tests dqn-train dqn-eval)
+gtest_discover_tests(kerb_dqn_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

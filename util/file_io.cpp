@@ -10,12 +10,18 @@
 
 namespace kerb::util {
 
-void write_file_atomic(const std::string& path, const std::string& content) {
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw std::runtime_error("cannot create '" + tmp + "' (does the directory exist and is it writable?)");
-    f.write(content.data(), static_cast<std::streamsize>(content.size()));
+    try {
+      write(f);
+    } catch (...) {
+      f.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
     f.flush();
     if (!f) {
       f.close();
@@ -27,6 +33,10 @@ void write_file_atomic(const std::string& path, const std::string& content) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot move '" + tmp + "' over '" + path + "'");
   }
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  write_file_atomic(path, [&](std::ostream& f) { f.write(content.data(), static_cast<std::streamsize>(content.size())); });
 }
 
 std::string read_file(const std::string& path) {

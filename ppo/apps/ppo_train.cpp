@@ -18,6 +18,7 @@
 
 namespace fs = std::filesystem;
 using namespace kerb::ppo;
+namespace util = kerb::util;
 
 int main(int argc, char** argv) {
   CLI::App app{"ppo-train: PPO on CarRacing, Pendulum or a MuJoCo locomotion task"};
@@ -105,13 +106,7 @@ int main(int argc, char** argv) {
                                     " or choose another --out");
     }
     Trainer trainer(cfg, dir, RunInfo{command});
-    // The first SIGINT, SIGTERM or SIGUSR1 pauses at the end of the update (checkpoint, exit 75);
-    // a second one acts as it normally would.
-    struct sigaction sa {};
-    sa.sa_handler = [](int) { request_pause(); };
-    sa.sa_flags = SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
+    util::install_pause_handlers();  // the first signal pauses at the end of the update (checkpoint, exit 75)
     return trainer.run(!resume.empty(), stop_after);
   } catch (const std::exception& e) {
     std::cerr << "ppo-train: " << e.what() << "\n";

@@ -134,11 +134,12 @@ std::string Sequential<T>::describe() const {
 }
 
 template <class T>
-Sequential<T> nature_cnn(Shape input, int hidden, double width_scale) {
+Sequential<T> nature_cnn(Shape input, int hidden, double width_scale, int out) {
   auto ch = [&](int c) { return std::max(1, static_cast<int>(c * width_scale + 0.5)); };
   Sequential<T> net(input);
   net.conv2d(ch(32), 8, 4).activation("relu").conv2d(ch(64), 4, 2).activation("relu").conv2d(ch(64), 3, 1)
       .activation("relu").linear(hidden).activation("relu");
+  if (out > 0) net.linear(out);
   net.finalize();
   return net;
 }
@@ -154,8 +155,8 @@ Sequential<T> mlp(int in, const std::vector<int>& hidden, int out, const std::st
 
 template class Sequential<float>;
 template class Sequential<double>;
-template Sequential<float> nature_cnn<float>(Shape, int, double);
-template Sequential<double> nature_cnn<double>(Shape, int, double);
+template Sequential<float> nature_cnn<float>(Shape, int, double, int);
+template Sequential<double> nature_cnn<double>(Shape, int, double, int);
 template Sequential<float> mlp<float>(int, const std::vector<int>&, int, const std::string&);
 template Sequential<double> mlp<double>(int, const std::vector<int>&, int, const std::string&);
 

@@ -72,9 +72,10 @@ class Sequential {
 };
 
 // The Nature DQN trunk: conv 32 8x8/4, 64 4x4/2, 64 3x3/1, linear `hidden`, ReLU throughout.
-// width_scale multiplies the channel counts (0.5 smaller, 2 larger variants).
+// width_scale multiplies the channel counts (0.5 smaller, 2 larger variants). out > 0 adds a linear
+// output layer of that size (DQN's Q-values); 0 ends at the hidden features.
 template <class T>
-Sequential<T> nature_cnn(Shape input, int hidden = 512, double width_scale = 1.0);
+Sequential<T> nature_cnn(Shape input, int hidden = 512, double width_scale = 1.0, int out = 0);
 // An MLP: linear+activation per hidden size, then a linear output layer.
 template <class T>
 Sequential<T> mlp(int in, const std::vector<int>& hidden, int out, const std::string& act = "tanh");

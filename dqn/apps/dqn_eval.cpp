@@ -1,0 +1,53 @@
+// dqn-eval: the greedy policy of a DQN run on held-out tracks, true reward, as JSON (ppo-eval's
+// fields, on the same default tracks).
+//   dqn-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--out eval.json]
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "dqn/evaluate.h"
+#include "dqn/trainer.h"
+#include "util/file_io.h"
+
+using namespace kerb::dqn;
+
+int main(int argc, char** argv) {
+  CLI::App app{"dqn-eval: evaluate a trained DQN run on held-out tracks"};
+  std::string dir, video, out;
+  int episodes = 100;
+  std::uint64_t seed = 2'000'000'000ull;  // ppo-eval's: disjoint from training and periodic evaluation tracks
+  app.add_option("--checkpoint", dir, "run directory (holds config.yaml and model.bin)")->required();
+  app.add_option("--episodes", episodes, "episodes (tracks BASE, BASE+1, ...)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "first track seed");
+  app.add_option("--video", video, "record the first episode (.mp4 or .gif)");
+  app.add_option("--out", out, "also write the JSON here");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const DqnConfig cfg = load_run_config(dir);
+    const auto q = load_network(dir, cfg);
+    const kerb::env::EpisodeScores r = evaluate(*q, cfg, episodes, seed, video);
+    nlohmann::ordered_json j;
+    j["checkpoint"] = dir;
+    j["env"] = cfg.env;
+    j["continuous"] = false;
+    j["episodes"] = r.returns.size();
+    j["first_seed"] = seed;
+    j["policy"] = "greedy";
+    j["mean"] = r.mean();
+    j["std"] = r.std();
+    j["lap_finished_rate"] = r.lap_rate();
+    j["returns"] = r.returns;
+    j["lengths"] = r.lengths;
+    const std::string text = j.dump(2) + "\n";
+    std::cout << text;
+    if (!out.empty()) kerb::util::write_file_atomic(out, text);
+    std::cerr << fmt::format("dqn-eval: {:.2f} +- {:.2f} over {} episodes, lap finished {:.0f}%\n", r.mean(), r.std(),
+                             r.returns.size(), 100 * r.lap_rate());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "dqn-eval: " << e.what() << "\n";
+    return 1;
+  }
+}
