@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "optim/adam.h"
 #include "optim/clip.h"
@@ -29,6 +30,8 @@ double huber_loss(const Matf& q, std::span<const int> action, std::span<const fl
   dq.setZero(b, q.cols());
   double loss = 0;
   for (Eigen::Index i = 0; i < b; ++i) {
+    if (action[i] < 0 || action[i] >= q.cols())
+      throw std::runtime_error("a replayed action is outside the network's " + std::to_string(q.cols()) + " actions");
     const double d = static_cast<double>(q(i, action[i])) - y[i];  // Q - y
     td_error[i] = static_cast<float>(-d);
     const double ad = std::abs(d);
@@ -65,7 +68,8 @@ TrainStats Learner::train_step(FrameReplay& replay, double beta, std::mt19937_64
   st.grad_norm = cfg_.max_grad_norm > 0 ? optim::clip_grad_norm(online_.grads(), cfg_.max_grad_norm)
                                         : optim::global_norm(online_.grads());
   if (!std::isfinite(st.grad_norm)) throw std::runtime_error("the gradient is not finite");
-  st.max_step_over_lr = opt_.step(online_.params(), online_.grads()).max_step_over_lr;
+  const optim::StepDiagnostics d = opt_.step(online_.params(), online_.grads());
+  st.max_step_over_lr = d.max_step_over_lr, st.frac_step_exceeds_lr = d.frac_step_exceeds_lr;
   for (float t : td_) st.td_abs_mean += std::abs(t) / b;
   replay.update_priorities(batch_.index, td_);
   return st;

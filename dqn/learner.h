@@ -27,7 +27,7 @@ double huber_loss(const Matf& q, std::span<const int> action, std::span<const fl
                   double delta, Matf& dq, std::span<float> td_error);
 
 struct TrainStats {
-  double loss = 0, q_mean = 0, td_abs_mean = 0, grad_norm = 0, max_step_over_lr = 0;
+  double loss = 0, q_mean = 0, td_abs_mean = 0, grad_norm = 0, max_step_over_lr = 0, frac_step_exceeds_lr = 0;
 };
 
 class Learner {

@@ -43,12 +43,13 @@ struct Counters {
 
 // Means of the gradient steps since the last updates.csv row.
 struct Window {
-  double loss = 0, q = 0, td = 0, grad = 0, max_step = 0;
+  double loss = 0, q = 0, td = 0, grad = 0, max_step = 0, frac = 0;
   long n = 0;
   long steps_at_start = 0;
   clock_type::time_point t0 = clock_type::now();
   void add(const TrainStats& s) {
-    loss += s.loss, q += s.q_mean, td += s.td_abs_mean, grad += s.grad_norm, max_step = std::max(max_step, s.max_step_over_lr);
+    loss += s.loss, q += s.q_mean, td += s.td_abs_mean, grad += s.grad_norm, frac += s.frac_step_exceeds_lr;
+    max_step = std::max(max_step, s.max_step_over_lr);
     ++n;
   }
   double mean(double v) const { return n ? v / n : NAN; }
@@ -172,17 +173,18 @@ struct Trainer::Impl {
 
   static std::string updates_header() {
     return "update,step,time_s,steps_per_s,epsilon,beta,lr,grad_steps,loss,q_mean,td_abs,grad_norm,max_step_over_lr,"
-           "replay,recent_return,episodes";
+           "frac_step_exceeds_lr,replay,recent_return,episodes";
   }
 
   void log_row() {
     const auto now = clock_type::now();
     last_sps = static_cast<double>(c.step - win.steps_at_start) / std::max(1e-9, seconds(win.t0, now));
     util::append_line(dir + "/updates.csv",
-                      fmt::format("{},{},{:.2f},{:.1f},{:.4f},{:.4f},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.4f},{}\n",
+                      fmt::format("{},{},{:.2f},{:.1f},{:.4f},{:.4f},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.4f},{}\n",
                                   c.update, c.step, elapsed(), last_sps, epsilon_at(cfg, c.step), beta_at(cfg, c.step),
                                   opt->lr(), c.grad_steps, win.mean(win.loss), win.mean(win.q), win.mean(win.td),
-                                  win.mean(win.grad), win.max_step, replay->size(), recent_return(), c.episodes));
+                                  win.mean(win.grad), win.n ? win.max_step : NAN, win.mean(win.frac), replay->size(),
+                                  recent_return(), c.episodes));
     win = Window{};
     win.steps_at_start = c.step;
   }
@@ -209,7 +211,7 @@ struct Trainer::Impl {
       w.str(r.str());
       w.pod(static_cast<std::uint64_t>(recent.size()));
       for (double d : recent) w.pod(d);
-      for (double v : {win.loss, win.q, win.td, win.grad, win.max_step}) w.pod(v);
+      for (double v : {win.loss, win.q, win.td, win.grad, win.max_step, win.frac}) w.pod(v);
       w.pod(win.n), w.pod(win.steps_at_start);
       for (QNetwork* q : {online.get(), target.get()}) w.bytes(q->params().data(), q->params().size() * sizeof(float));
       w.finish("checkpoint");
@@ -246,7 +248,7 @@ struct Trainer::Impl {
       if (n > 20) r.fail("corrupted (recent returns)");
       recent.clear();
       for (std::uint64_t i = 0; i < n; ++i) recent.push_back(r.pod<double>("recent returns"));
-      for (double* v : {&win.loss, &win.q, &win.td, &win.grad, &win.max_step}) r.get(*v, "log window");
+      for (double* v : {&win.loss, &win.q, &win.td, &win.grad, &win.max_step, &win.frac}) r.get(*v, "log window");
       r.get(win.n, "log window"), r.get(win.steps_at_start, "log window");
       for (QNetwork* q : {online.get(), target.get()}) r.bytes(q->params().data(), q->params().size() * sizeof(float), "weights");
       r.finish();

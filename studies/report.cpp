@@ -234,11 +234,17 @@ RunCurve load_run_curve(const std::string& dir, const CollapseRule& rule, long t
     rc.update_steps = up.col("step");
     rc.max_step_over_lr = up.col("max_step_over_lr");
     rc.frac_exceeds = up.col("frac_step_exceeds_lr");
+    // Rows without an optimizer step (DQN's before learning starts) hold NaN and are left out.
+    double n_step = 0, n_frac = 0;
     for (std::size_t i = 0; i < rc.max_step_over_lr.size(); ++i) {
-      rc.mean_max_step_over_lr += rc.max_step_over_lr[i] / double(rc.max_step_over_lr.size());
-      rc.mean_frac_exceeds += rc.frac_exceeds[i] / double(rc.frac_exceeds.size());
-      rc.max_max_step_over_lr = std::max(rc.max_max_step_over_lr, rc.max_step_over_lr[i]);
+      if (std::isfinite(rc.max_step_over_lr[i])) {
+        rc.mean_max_step_over_lr += rc.max_step_over_lr[i], ++n_step;
+        rc.max_max_step_over_lr = std::max(rc.max_max_step_over_lr, rc.max_step_over_lr[i]);
+      }
+      if (std::isfinite(rc.frac_exceeds[i])) rc.mean_frac_exceeds += rc.frac_exceeds[i], ++n_frac;
     }
+    if (n_step > 0) rc.mean_max_step_over_lr /= n_step;
+    if (n_frac > 0) rc.mean_frac_exceeds /= n_frac;
   }
   if (train_bin > 0) bin_run(dir, rule, train_bin, budget, rc);
   return rc;

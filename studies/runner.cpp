@@ -184,7 +184,7 @@ std::vector<RunState> scan_runs(const StudySpec& spec) {
     RunState st;
     st.run = &run;
     const std::string dir = run_dir(spec, run);
-    const std::string want = ppo::to_yaml(run.cfg);
+    const std::string& want = run.config_yaml;
     if (fs::exists(dir + "/study.yaml")) {
       const std::string had = util::read_file(dir + "/study.yaml");
       if (had != want) st.changed = true, st.diff = config_diff(had, want);
@@ -248,7 +248,7 @@ PreparedStudy prepare_study(const StudySpec& spec, const RunOptions& opt, std::o
     auto& r = m.runs[st.run->id];
     r.config = st.run->config;
     r.seed = st.run->seed;
-    r.config_hash = hash_text(ppo::to_yaml(st.run->cfg));
+    r.config_hash = hash_text(st.run->config_yaml);
     if (st.status == RunStatus::kRunning) r.status = RunStatus::kPending;  // no one holds the lock: stale
     else r.status = st.status;
   }
@@ -318,8 +318,8 @@ class LocalRunner {
   void start(const StudyRun* run) {
     const std::string dir = run_dir(spec_, *run);
     fs::create_directories(dir);
-    util::write_file_atomic(dir + "/study.yaml", ppo::to_yaml(run->cfg));
-    const std::vector<std::string> args = ppo_train_args(opt_.ppo_train, dir);
+    util::write_file_atomic(dir + "/study.yaml", run->config_yaml);
+    const std::vector<std::string> args = ppo_train_args(train_program(opt_, *run), dir);
     const bool resume = args[1] == "--resume";
     auto& r = m_.runs[run->id];
     r.status = RunStatus::kRunning;
@@ -414,8 +414,12 @@ class LocalRunner {
 }  // namespace
 
 int run_study(const StudySpec& spec, const RunOptions& opt, std::ostream& log) {
-  if (!fs::exists(opt.ppo_train))
-    throw std::invalid_argument("ppo-train not found at '" + opt.ppo_train + "'; build it or pass --ppo-train PATH");
+  for (const auto& run : spec.runs) {
+    const bool dqn = run.learner == "dqn";
+    if (!fs::exists(train_program(opt, run)))
+      throw std::invalid_argument(fmt::format("{} not found at '{}'; build it or pass {} PATH", dqn ? "dqn-train" : "ppo-train",
+                                              train_program(opt, run), dqn ? "--dqn-train" : "--ppo-train"));
+  }
   if (spec.backend == "slurm") return run_study_slurm(spec, opt, log);
   PreparedStudy prep = prepare_study(spec, opt, log);
   return LocalRunner(spec, opt, log, prep).run();
@@ -464,14 +468,24 @@ std::string self_path(const char* argv0) {
   return ec ? fs::absolute(argv0).string() : self.string();
 }
 
-std::string default_ppo_train(const char* argv0) {
-  if (const char* e = std::getenv("KERB_PPO_TRAIN")) return e;
+namespace {
+// $VAR, else the program built beside this one (build/<folder>/<name>) or in its folder.
+std::string program_beside(const char* argv0, const char* var, const std::string& folder, const std::string& name) {
+  if (const char* e = std::getenv(var)) return e;
   std::error_code ec;
   const fs::path self = fs::canonical("/proc/self/exe", ec);
   const fs::path base = ec ? fs::path(argv0).parent_path() : self.parent_path();
-  for (const fs::path& p : {base / "../ppo/ppo-train", base / "ppo-train"})
+  for (const fs::path& p : {base / ".." / folder / name, base / name})
     if (fs::exists(p)) return fs::weakly_canonical(p).string();
-  return (base / "../ppo/ppo-train").string();
+  return (base / ".." / folder / name).string();
+}
+}  // namespace
+
+std::string default_ppo_train(const char* argv0) { return program_beside(argv0, "KERB_PPO_TRAIN", "ppo", "ppo-train"); }
+std::string default_dqn_train(const char* argv0) { return program_beside(argv0, "KERB_DQN_TRAIN", "dqn", "dqn-train"); }
+
+const std::string& train_program(const RunOptions& opt, const StudyRun& run) {
+  return run.learner == "dqn" ? opt.dqn_train : opt.ppo_train;
 }
 
 }  // namespace kerb::studies

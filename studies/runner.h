@@ -20,6 +20,7 @@ namespace kerb::studies {
 
 struct RunOptions {
   std::string ppo_train;         // the ppo-train binary
+  std::string dqn_train;         // the dqn-train binary (runs with learner: dqn)
   std::string study_bin;         // this `study` binary: what a Slurm task runs (`study task`)
   bool detach = false;           // Slurm: submit and return
   bool restart_changed = false;  // discard and redo runs whose config the study file changed
@@ -76,6 +77,10 @@ void print_status(const StudySpec& spec, std::ostream& out);
 
 // Default ppo-train: $KERB_PPO_TRAIN, else the one built beside this program.
 std::string default_ppo_train(const char* argv0);
+// Default dqn-train: $KERB_DQN_TRAIN, else the one built beside this program.
+std::string default_dqn_train(const char* argv0);
+// The training program of a run: ppo_train, or dqn_train for learner dqn.
+const std::string& train_program(const RunOptions& opt, const StudyRun& run);
 std::string self_path(const char* argv0);  // this program's own path (/proc/self/exe)
 
 // What every backend does the same way, so a run's files do not depend on the backend.

@@ -41,6 +41,7 @@ struct TaskList {
   struct Entry {
     std::string id, config, dir;
     std::uint64_t seed = 0;
+    std::string train;  // the run's training program (ppo-train or dqn-train)
   };
   std::vector<Entry> runs;
 };
@@ -51,7 +52,8 @@ std::string task_list_path(const std::string& out, const std::string& token) {
 
 void write_task_list(const std::string& path, const TaskList& t) {
   json j{{"ppo_train", t.ppo_train}, {"passive_omp", t.passive_omp}, {"runs", json::array()}};
-  for (const auto& r : t.runs) j["runs"].push_back({{"id", r.id}, {"config", r.config}, {"seed", r.seed}, {"dir", r.dir}});
+  for (const auto& r : t.runs)
+    j["runs"].push_back({{"id", r.id}, {"config", r.config}, {"seed", r.seed}, {"dir", r.dir}, {"train", r.train}});
   util::write_file_atomic(path, j.dump(1) + "\n");
 }
 
@@ -61,9 +63,9 @@ TaskList read_task_list(const std::string& path) {
     const json j = json::parse(util::read_file(path));
     t.ppo_train = j.at("ppo_train").get<std::string>();
     t.passive_omp = j.at("passive_omp").get<bool>();
-    for (const auto& r : j.at("runs"))
+    for (const auto& r : j.at("runs"))  // a list from before per-run programs: every run is ppo-train's
       t.runs.push_back({r.at("id").get<std::string>(), r.at("config").get<std::string>(), r.at("dir").get<std::string>(),
-                        r.at("seed").get<std::uint64_t>()});
+                        r.at("seed").get<std::uint64_t>(), r.value("train", t.ppo_train)});
   } catch (const json::exception& e) {
     throw std::runtime_error(path + ": not a task list this study wrote (" + e.what() + ")");
   }
@@ -214,7 +216,8 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
         const History h = read_history(dir);
         if (h.failures >= spec.slurm.max_attempts || (failures_only && h.last != "failed")) continue;
         todo.push_back(st.run);
-        list.runs.push_back({st.run->id, st.run->config, dir, st.run->seed});
+        list.runs.push_back({st.run->id, st.run->config, dir, st.run->seed,
+                             fs::absolute(train_program(opt, *st.run)).string()});
       }
     if (todo.empty()) return 0;
     for (const auto* run : todo) {
@@ -399,7 +402,7 @@ int run_task(const std::string& tasks_file, int index, std::ostream& log) {
   sigemptyset(&sa.sa_mask);
   for (int sig : {SIGUSR1, SIGTERM, SIGINT}) sigaction(sig, &sa, nullptr);
   const auto t0 = Clock::now();
-  const pid_t pid = spawn(ppo_train_args(list.ppo_train, dir), dir + "/log.txt", list.passive_omp);
+  const pid_t pid = spawn(ppo_train_args(entry.train, dir), dir + "/log.txt", list.passive_omp);
   g_child = pid;
   if (g_signal == SIGUSR1) ::kill(pid, SIGUSR1);  // arrived before the child existed
   int st = 0;
@@ -411,7 +414,9 @@ int run_task(const std::string& tasks_file, int index, std::ostream& log) {
   if (WIFEXITED(st) && (rc == 0 || rc == 3) && fs::exists(dir + "/eval.csv")) {
     const History h = read_history(dir);
     const RunStatus status = rc == 0 ? RunStatus::kDone : RunStatus::kDiverged;
-    write_result(dir, StudyRun{entry.id, entry.config, entry.seed, {}}, status, rc, h.wall_s + wall, h.starts,
+    StudyRun finished_run;
+    finished_run.id = entry.id, finished_run.config = entry.config, finished_run.seed = entry.seed;
+    write_result(dir, finished_run, status, rc, h.wall_s + wall, h.starts,
                  now_utc());
     end["status"] = to_string(status);
     append_event(dir, end);

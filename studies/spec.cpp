@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "dqn/config.h"
 #include "env/core/data_dir.h"
 #include "util/file_io.h"
 
@@ -49,8 +50,8 @@ T as_number(const YAML::Node& node, const std::string& path, const std::string& 
   }
 }
 
-// One ppo-train key and its value text, checked against a probe config so a misspelt key or a
-// bad value is reported at its line.
+// One run key (ppo-train's or dqn-train's) and its value text, checked against a probe config so a
+// misspelt key or a bad value is reported at its line.
 void check_run_key(const YAML::Node& at, const std::string& path, const std::string& section, const std::string& key,
                    const std::string& value) {
   for (const auto& [owned, instead] : kStudyOwned)
@@ -63,11 +64,27 @@ void check_run_key(const YAML::Node& at, const std::string& path, const std::str
     }
     return;
   }
+  if (key == "learner") {
+    if (value != "ppo" && value != "dqn") fail(path, at, fmt::format("in {}: 'learner' is ppo or dqn, got '{}'", section, value));
+    return;
+  }
+  // A key of either learner's; resolve_run checks it against the config's own learner.
   ppo::PpoConfig probe;
   try {
     ppo::set_key(probe, key, value);
   } catch (const std::invalid_argument& e) {
-    fail(path, at, fmt::format("in {}: {}", section, e.what()));
+    dqn::DqnConfig dprobe;
+    try {
+      dqn::set_key(dprobe, key, value);
+    } catch (const std::invalid_argument& e2) {
+      // The message of the learner that knows the key; for a key neither knows, the one that has
+      // a close match to suggest.
+      const std::string ppo_msg = e.what(), dqn_msg = e2.what();
+      const bool dqn_unknown = dqn_msg.rfind("unknown config key", 0) == 0;
+      const bool ppo_unknown = ppo_msg.rfind("unknown config key", 0) == 0;
+      const bool pick_dqn = !dqn_unknown || (ppo_unknown && dqn_msg.find("did you mean") != std::string::npos);
+      fail(path, at, fmt::format("in {}: {}", section, pick_dqn ? dqn_msg : ppo_msg));
+    }
   }
 }
 
@@ -422,17 +439,61 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
 void expand_runs(StudySpec& s) {
   s.runs.clear();
   for (const auto& c : s.configs)
-    for (const auto seed : s.seeds) s.runs.push_back({c.name + "-s" + std::to_string(seed), c.name, seed, resolve_run_config(s, c, seed)});
+    for (const auto seed : s.seeds) s.runs.push_back(resolve_run(s, c, seed));
 }
 
 const std::vector<std::pair<std::string, std::string>>& study_owned_keys() { return kStudyOwned; }
+
+namespace {
+
+std::string learner_of(const StudyConfig& config) {
+  std::string learner = "ppo";
+  for (const auto& [k, v] : config.overrides)
+    if (k == "learner") learner = v;
+  return learner;
+}
+
+dqn::DqnConfig resolve_dqn_config(const StudySpec& spec, const StudyConfig& config, std::uint64_t seed) {
+  dqn::DqnConfig cfg;
+  try {
+    for (const auto& [k, v] : config.overrides) {
+      if (k == "learner") continue;
+      if (k == "recipe") throw std::invalid_argument("'recipe' names a PPO recipe; dqn-train has none");
+      dqn::set_key(cfg, k, v);
+    }
+    cfg.seed = seed;
+    cfg.total_steps = spec.budget;
+    if (spec.eval_every > 0) cfg.eval_every = spec.eval_every;
+    if (spec.eval_episodes > 0) cfg.eval_episodes = spec.eval_episodes;
+    cfg.threads = spec.threads;
+    dqn::validate(cfg);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: config '{}' (learner dqn): {}", spec.path, config.name, e.what()));
+  }
+  return cfg;
+}
+
+}  // namespace
+
+StudyRun resolve_run(const StudySpec& spec, const StudyConfig& config, std::uint64_t seed) {
+  StudyRun run;
+  run.id = config.name + "-s" + std::to_string(seed), run.config = config.name, run.seed = seed;
+  run.learner = learner_of(config);
+  if (run.learner == "dqn") {
+    run.config_yaml = dqn::to_yaml(resolve_dqn_config(spec, config, seed));
+  } else {
+    run.cfg = resolve_run_config(spec, config, seed);
+    run.config_yaml = ppo::to_yaml(run.cfg);
+  }
+  return run;
+}
 
 ppo::PpoConfig resolve_run_config(const StudySpec& spec, const StudyConfig& config, std::uint64_t seed) {
   // The task decides the defaults, so find env and continuous first.
   std::string env = "carracing";
   bool continuous = true;
   for (const auto& [k, v] : config.overrides) {
-    if (k == "recipe") continue;
+    if (k != "env" && k != "continuous") continue;
     ppo::PpoConfig probe;
     ppo::set_key(probe, k, v);
     if (k == "env") env = probe.env;
@@ -441,8 +502,12 @@ ppo::PpoConfig resolve_run_config(const StudySpec& spec, const StudyConfig& conf
   ppo::PpoConfig cfg = ppo::defaults_for(env, continuous);
   for (const auto& [k, v] : config.overrides)
     if (k == "recipe") ppo::apply_yaml_file(cfg, ppo::recipe_path(v));
-  for (const auto& [k, v] : config.overrides)
-    if (k != "recipe") ppo::set_key(cfg, k, v);
+  try {
+    for (const auto& [k, v] : config.overrides)
+      if (k != "recipe" && k != "learner") ppo::set_key(cfg, k, v);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: config '{}': {}", spec.path, config.name, e.what()));
+  }
   cfg.seed = seed;
   cfg.total_steps = spec.budget;
   if (spec.eval_every > 0) cfg.eval_every = spec.eval_every;

@@ -3,7 +3,8 @@
 //
 //   name: adam_betas                 # default: the file's stem
 //   description: ...                 # free text for the report
-//   base: {env: carracing, ...}      # any ppo-train key (not the five the study sets, below)
+//   base: {env: carracing, ...}      # any ppo-train key (not the five the study sets, below);
+//                                    # `learner: dqn` makes a config's runs dqn-train's (its keys)
 //   configs:                         # explicit configs, each a mapping of ppo-train keys
 //     - {name: adam, beta1: 0.9, beta2: 0.999}
 //   grid: {lr: [1e-4, 3e-4]}         # cartesian product, applied to every config
@@ -50,7 +51,9 @@ struct StudyRun {
   std::string id;      // <config>-s<seed>: the run's directory under runs/
   std::string config;  // StudyConfig::name
   std::uint64_t seed = 0;
-  ppo::PpoConfig cfg;  // resolved and validated
+  ppo::PpoConfig cfg;  // resolved and validated (a PPO run's)
+  std::string learner = "ppo";  // ppo (ppo-train) | dqn (dqn-train): a run config's `learner` key
+  std::string config_yaml;      // the resolved config the run's program is given (study.yaml)
 };
 
 // How a study's runs reach Slurm (studies/slurm.h). Empty strings leave sbatch's defaults.
@@ -93,6 +96,9 @@ const std::vector<std::pair<std::string, std::string>>& study_owned_keys();
 // The resolved run config of one (config, seed): defaults for the task < base < config < the
 // study's seed, budget, eval schedule and threads. Throws naming the config.
 ppo::PpoConfig resolve_run_config(const StudySpec& spec, const StudyConfig& config, std::uint64_t seed);
+// The run of one (config, seed) with its learner's resolved config (resolve_run_config for PPO;
+// for DQN, dqn-train's defaults < base < config < the study's keys). Throws naming the config.
+StudyRun resolve_run(const StudySpec& spec, const StudyConfig& config, std::uint64_t seed);
 
 // Helpers shared with other YAML readers of studies/: "file:line: message".
 std::string where(const std::string& path, const YAML::Node& node);

@@ -57,8 +57,8 @@ add_executable(kerb_studies_tests
 )
 target_link_libraries(kerb_studies_tests PRIVATE kerb_studies kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(kerb_studies_tests PRIVATE KERB_PPO_TRAIN_BIN="$<TARGET_FILE:ppo-train>"
-  KERB_STUDY_BIN="$<TARGET_FILE:study>")
-add_dependencies(kerb_studies_tests ppo-train study)
+  KERB_DQN_TRAIN_BIN="$<TARGET_FILE:dqn-train>" KERB_STUDY_BIN="$<TARGET_FILE:study>")
+add_dependencies(kerb_studies_tests ppo-train dqn-train study)
 gtest_discover_tests(kerb_studies_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Collapse regression tests: seeded Pendulum trainings judged by the study harness's detector.

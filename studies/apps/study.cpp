@@ -21,9 +21,9 @@
 using namespace kerb::studies;
 
 int main(int argc, char** argv) {
-  CLI::App app{"study: PPO sweeps with collapse metrics and honest seed statistics"};
+  CLI::App app{"study: sweeps of PPO and DQN runs with collapse metrics and honest seed statistics"};
   app.require_subcommand(1);
-  std::string file, ppo_train, backend, tasks_file;
+  std::string file, ppo_train, dqn_train, backend, tasks_file;
   int task_index = -1;
   bool dry_run = false, restart_changed = false, no_report = false, detach = false;
   double progress_every = 30;
@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   run->add_flag("--dry-run", dry_run, "validate and list the runs, train nothing");
   run->add_flag("--restart-changed", restart_changed, "discard and redo runs whose config the study file changed");
   run->add_option("--ppo-train", ppo_train, "the ppo-train binary (default: the one built beside study)");
+  run->add_option("--dqn-train", dqn_train, "the dqn-train binary, for configs with learner: dqn (default: the one built beside study)");
   run->add_option("--progress-every", progress_every, "seconds between progress lines")->check(CLI::PositiveNumber);
   run->add_flag("--no-report", no_report, "do not rebuild the report at the end");
   run->add_option("--backend", backend, "local | slurm (default: the study file's backend, else local)")
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
       }
       RunOptions opt;
       opt.ppo_train = ppo_train.empty() ? default_ppo_train(argv[0]) : ppo_train;
+      opt.dqn_train = dqn_train.empty() ? default_dqn_train(argv[0]) : dqn_train;
       opt.restart_changed = restart_changed;
       opt.progress_every_s = progress_every;
       opt.report = !no_report;

@@ -138,6 +138,41 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
   fs::remove_all(dir);
 }
 
+// One study, two learners: PPO and DQN on CarRacing's five actions, each run by its own program,
+// reported with the same statistics.
+TEST(StudyRunner, PpoAndDqnRunsInOneStudy) {
+  const fs::path dir = fresh_dir("mixed");
+  const std::string text =
+      "name: mixed\nbase: {cnn_width: 0.25, hidden: 32, num_envs: 2, checkpoint_every: 600}\nconfigs:\n"
+      "  - {name: ppo, continuous: false, rollout_steps: 100, epochs: 1}\n"
+      "  - {name: dqn, learner: dqn, buffer_size: 2000, learning_starts: 300, no_progress_steps: 40}\n"
+      "seeds: 1\nbudget: 1200\neval: {every: 600, episodes: 1}\nworkers: 2\nthreads: 1\nout: " +
+      (dir / "out").string() + "\ncollapse: {threshold: 500, floor: -100}\nbootstrap: {reps: 200}\n";
+  const StudySpec s = write_and_load(dir, text);
+  std::ostringstream log;
+  RunOptions opt;
+  opt.ppo_train = KERB_PPO_TRAIN_BIN;
+  opt.dqn_train = KERB_DQN_TRAIN_BIN;
+  ASSERT_EQ(run_study(s, opt, log), 0) << log.str();
+  const auto m = manifest(s);
+  for (const char* id : {"ppo-s1", "dqn-s1"}) EXPECT_EQ(m["runs"][id]["status"], "done") << id;
+  EXPECT_NE(kerb::util::read_file(s.out + "/runs/dqn-s1/log.txt").find("dqn-train:"), std::string::npos);
+  EXPECT_NE(kerb::util::read_file(s.out + "/runs/dqn-s1/study.yaml").find("buffer_size: 2000"), std::string::npos);
+  const StudyReport rep = build_report(s);
+  EXPECT_EQ(rep.runs.size(), 2u);
+  EXPECT_EQ(rep.unfinished, 0);
+  EXPECT_NE(kerb::util::read_file(s.out + "/summary.md").find("dqn"), std::string::npos);
+  // Without dqn-train, the study stops before any run, naming the flag.
+  opt.dqn_train = (dir / "nowhere").string();
+  try {
+    run_study(s, opt, log);
+    FAIL() << "a missing dqn-train was not noticed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--dqn-train"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(StudyReport, BinnedTrainingCurvesDiagnosticsAndPairwiseComparisons) {
   const fs::path dir = fresh_dir("binned");
   std::string text = tiny_study((dir / "out").string(), 16384, 2, "  - {name: ns, beta1: 0.99, beta2: 0.99}\n");

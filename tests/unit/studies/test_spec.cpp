@@ -131,3 +131,39 @@ TEST(StudySpec, ShippedStudiesParseAndBareNamesResolve) {
   }
   EXPECT_THROW(load_study("no_such_study"), std::invalid_argument);
 }
+
+// A config with `learner: dqn` is dqn-train's: its keys, dqn-train's defaults, the study's keys.
+TEST(StudySpec, DqnConfigsTakeDqnTrainsKeysAndDefaults) {
+  const std::string text = R"(name: mixed
+configs:
+  - {name: ppo, continuous: false}
+  - {name: dqn, learner: dqn, buffer_size: 5000, learning_starts: 1000}
+seeds: 2
+budget: 30000
+eval: {every: 10000, episodes: 3}
+threads: 1
+collapse: {threshold: 500}
+)";
+  const StudySpec s = parse_study(text, "m.yaml");
+  ASSERT_EQ(s.runs.size(), 4u);
+  EXPECT_EQ(s.runs[0].learner, "ppo");
+  EXPECT_NE(s.runs[0].config_yaml.find("clip: 0.2"), std::string::npos);
+  const StudyRun& d = s.runs[3];
+  EXPECT_EQ(d.learner, "dqn");
+  EXPECT_EQ(d.id, "dqn-s2");
+  for (const char* line : {"buffer_size: 5000\n", "seed: 2\n", "total_steps: 30000\n", "eval_every: 10000\n",
+                           "eval_episodes: 3\n", "threads: 1\n", "double_dqn: true\n"})
+    EXPECT_NE(d.config_yaml.find(line), std::string::npos) << line << d.config_yaml;
+  // A PPO key in a DQN config, an unknown learner, a key neither knows.
+  auto err = error_of(kerb::test::replaced(text, "buffer_size: 5000", "clip: 0.3"));
+  EXPECT_NE(err.find("config 'dqn' (learner dqn)"), std::string::npos) << err;
+  EXPECT_NE(err.find("'clip'"), std::string::npos) << err;
+  err = error_of(kerb::test::replaced(text, "learner: dqn", "learner: sac"));
+  EXPECT_NE(err.find("t.yaml:4"), std::string::npos) << err;
+  EXPECT_NE(err.find("ppo or dqn"), std::string::npos) << err;
+  err = error_of(kerb::test::replaced(text, "buffer_size: 5000", "bufer_size: 5000"));
+  EXPECT_NE(err.find("t.yaml:4"), std::string::npos) << err;
+  EXPECT_NE(err.find("unknown config key 'bufer_size'; did you mean 'buffer_size'?"), std::string::npos) << err;
+  err = error_of(kerb::test::replaced(text, "buffer_size: 5000", "buffer_size: lots"));
+  EXPECT_NE(err.find("'lots' is not an integer"), std::string::npos) << err;
+}
