@@ -2,9 +2,9 @@
 // DQN's replay memory for stacked-frame observations: each env's stream is kept as one single frame
 // per observation (the newest of its stack) and stacks are rebuilt on sampling, going back to the
 // episode's first frame and repeating it there, as the pipeline's FrameStack fills a new episode's
-// stack. One transition costs one frame (84x84 = 7,056 bytes) plus 16 bytes of action, reward,
-// flags and position, and 8 bytes of priority; each episode adds one frame for its final
-// observation. 1M transitions: 7.1 GB; 200K: 1.4 GB.
+// stack. One transition costs one frame (84x84 = 7,056 bytes), 16 bytes of action, reward, flags
+// and position, and 16-32 bytes of sum tree; each episode adds one frame for its final
+// observation. 1M transitions: 7.09 GB; 200K: 1.42 GB.
 //
 // Transitions are sampled proportionally to priority (Schaul et al. 2016), or uniformly when not
 // prioritized (every priority 1), with n-step returns: the rewards of up to n steps, cut at the
