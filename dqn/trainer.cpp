@@ -133,7 +133,7 @@ struct Trainer::Impl {
       const bool done = r.terminated || r.truncated;
       replay->add_step(e, actions[e], static_cast<float>(r.reward), r.terminated, r.truncated,
                        done ? venv->final_obs(e) : obs_row(e));
-      if (!r.episode_done) continue;
+      if (!done) continue;  // the vector env reset this one: its row is the next episode's first observation
       replay->start_episode(e, obs_row(e));
       ++c.episodes;
       recent.push_back(r.episode_return);
