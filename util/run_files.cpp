@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -99,6 +100,26 @@ void plot_learning_curve(const std::string& dir, const std::string& title) {
     tr.x.push_back(v[1]), tr.y.push_back(std::accumulate(win.begin(), win.end(), 0.0) / win.size());
   }
   write_line_plot(dir + "/curve.png", title, "agent steps", "return", {tr, ev});
+}
+
+std::pair<std::string, std::string> split_set_argument(const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos) throw std::invalid_argument("--set needs key=value, got '" + kv + "'");
+  return {kv.substr(0, eq), kv.substr(eq + 1)};
+}
+
+std::string new_run_dir(const std::string& out, const std::string& prefix) {
+  std::string dir = out;
+  if (dir.empty()) {
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+    dir = "runs/" + prefix + "-" + stamp;
+  }
+  if (std::filesystem::exists(dir + "/checkpoint.bin"))
+    throw std::invalid_argument("'" + dir + "' already holds a run; continue it with --resume " + dir +
+                                " or choose another --out");
+  return dir;
 }
 
 void Progress::print(long step, double sps, double recent_return, double last_eval, bool force) {

@@ -5,6 +5,7 @@
 // held-out evaluations over agent steps), and the progress line of a long loop.
 #include <chrono>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kerb::util {
@@ -26,6 +27,13 @@ std::string eval_row(long update, long step, const std::vector<double>& returns,
 std::string episode_row(long update, long step, int env, double ret, int length, bool lap_finished);
 // curve.png from eval.csv and episodes.csv (a moving mean of 20 training episodes).
 void plot_learning_curve(const std::string& dir, const std::string& title);
+
+// The command-line parts every training program shares. `--set key=value`: the key and the value
+// (throws naming the argument when there is no '=').
+std::pair<std::string, std::string> split_set_argument(const std::string& kv);
+// A fresh run's directory: `out` when given, else runs/<prefix>-<YYYYmmdd-HHMMSS>. One that already
+// holds a checkpoint is refused, pointing at --resume.
+std::string new_run_dir(const std::string& out, const std::string& prefix);
 
 // The periodic progress line: a bar on a terminal, a plain line every 10 s in a log.
 class Progress {

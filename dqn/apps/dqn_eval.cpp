@@ -5,7 +5,6 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "dqn/evaluate.h"
 #include "dqn/trainer.h"
@@ -28,19 +27,7 @@ int main(int argc, char** argv) {
     const DqnConfig cfg = load_run_config(dir);
     const auto q = load_network(dir, cfg);
     const kerb::env::EpisodeScores r = evaluate(*q, cfg, episodes, seed, video);
-    nlohmann::ordered_json j;
-    j["checkpoint"] = dir;
-    j["env"] = cfg.env;
-    j["continuous"] = false;
-    j["episodes"] = r.returns.size();
-    j["first_seed"] = seed;
-    j["policy"] = "greedy";
-    j["mean"] = r.mean();
-    j["std"] = r.std();
-    j["lap_finished_rate"] = r.lap_rate();
-    j["returns"] = r.returns;
-    j["lengths"] = r.lengths;
-    const std::string text = j.dump(2) + "\n";
+    const std::string text = kerb::env::scores_json(r, dir, cfg.env, false, seed, "greedy");
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << fmt::format("dqn-eval: {:.2f} +- {:.2f} over {} episodes, lap finished {:.0f}%\n", r.mean(), r.std(),

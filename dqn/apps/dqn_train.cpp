@@ -3,8 +3,6 @@
 //   --config run.yaml --set key=value ...       defaults < config file < flags < --set
 //   --print-config                              the resolved config, then exit
 //   --seed S --steps N --threads T --out DIR    --resume DIR continues a run (bit for bit with its replay)
-#include <ctime>
-#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -12,8 +10,8 @@
 
 #include "dqn/config.h"
 #include "dqn/trainer.h"
+#include "util/run_files.h"
 
-namespace fs = std::filesystem;
 using namespace kerb::dqn;
 namespace util = kerb::util;
 
@@ -61,9 +59,8 @@ int main(int argc, char** argv) {
       if (!steps.empty()) set_key(cfg, "total_steps", steps);
       if (!threads.empty()) set_key(cfg, "threads", threads);
       for (const auto& kv : sets) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos) throw std::invalid_argument("--set needs key=value, got '" + kv + "'");
-        set_key(cfg, kv.substr(0, eq), kv.substr(eq + 1));
+        const auto [key, value] = util::split_set_argument(kv);
+        set_key(cfg, key, value);
       }
     }
     validate(cfg);
@@ -71,19 +68,8 @@ int main(int argc, char** argv) {
       std::cout << to_yaml(cfg);
       return 0;
     }
-    std::string dir = resume;
-    if (dir.empty()) {
-      dir = out;
-      if (dir.empty()) {
-        const std::time_t now = std::time(nullptr);
-        char stamp[32];
-        std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-        dir = fmt::format("runs/dqn-{}-seed{}-{}", cfg.env, cfg.seed, stamp);
-      }
-      if (fs::exists(dir + "/checkpoint.bin"))
-        throw std::invalid_argument("'" + dir + "' already holds a run; continue it with --resume " + dir +
-                                    " or choose another --out");
-    }
+    const std::string name = fmt::format("dqn-{}-seed{}", cfg.env, cfg.seed);
+    const std::string dir = resume.empty() ? util::new_run_dir(out, name) : resume;
     Trainer trainer(cfg, dir, RunInfo{command});
     util::install_pause_handlers();  // the first signal pauses at the next step (checkpoint, exit 75)
     return trainer.run(!resume.empty(), stop_after);

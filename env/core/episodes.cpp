@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 namespace kerb::env {
 
 double EpisodeScores::mean() const {
@@ -22,6 +24,23 @@ double EpisodeScores::std() const {
 double EpisodeScores::lap_rate() const {
   if (lap_finished.empty()) return 0;
   return static_cast<double>(std::count(lap_finished.begin(), lap_finished.end(), true)) / lap_finished.size();
+}
+
+std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, const std::string& env, bool continuous,
+                        std::uint64_t first_seed, const std::string& policy) {
+  nlohmann::ordered_json j;
+  j["checkpoint"] = checkpoint;
+  j["env"] = env;
+  j["continuous"] = continuous;
+  j["episodes"] = s.returns.size();
+  j["first_seed"] = first_seed;
+  j["policy"] = policy;
+  j["mean"] = s.mean();
+  j["std"] = s.std();
+  j["lap_finished_rate"] = s.lap_rate();
+  j["returns"] = s.returns;
+  j["lengths"] = s.lengths;
+  return j.dump(2) + "\n";
 }
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,

@@ -5,6 +5,7 @@
 // observer sees each episode start and each step (a video recorder).
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "env/core/env.h"
@@ -28,6 +29,11 @@ struct EpisodeObserver {
   std::function<void(int episode)> on_step;           // after each step
   std::function<void(int episode)> on_end;            // after the last step
 };
+
+// The scores as the eval commands print them: {checkpoint, env, continuous, episodes, first_seed,
+// policy, mean, std, lap_finished_rate, returns, lengths}, as indented JSON.
+std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, const std::string& env, bool continuous,
+                        std::uint64_t first_seed, const std::string& policy);
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,
                             const EpisodeObserver& observer = {});

@@ -5,7 +5,6 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "util/file_io.h"
 #include "ppo/actor_critic.h"
@@ -33,19 +32,7 @@ int main(int argc, char** argv) {
     const PpoConfig cfg = load_run_config(dir);
     const Policy policy = load_policy(dir, cfg);
     const EvalResult r = evaluate(*policy.model, cfg, episodes, seed, video, stochastic, sample_seed, policy.norm.get());
-    nlohmann::ordered_json j;
-    j["checkpoint"] = dir;
-    j["env"] = cfg.env;
-    j["continuous"] = cfg.continuous;
-    j["episodes"] = r.returns.size();
-    j["first_seed"] = seed;
-    j["policy"] = stochastic ? "stochastic" : "deterministic";
-    j["mean"] = r.mean();
-    j["std"] = r.std();
-    j["lap_finished_rate"] = r.lap_rate();
-    j["returns"] = r.returns;
-    j["lengths"] = r.lengths;
-    const std::string text = j.dump(2) + "\n";
+    const std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, stochastic ? "stochastic" : "deterministic");
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << fmt::format("ppo-eval: {:.2f} +- {:.2f} over {} episodes", r.mean(), r.std(), r.returns.size());

@@ -6,7 +6,6 @@
 //   --seed S --steps N --threads T --out DIR    --resume DIR continues a run bit for bit
 #include <chrono>
 #include <csignal>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 
@@ -15,6 +14,7 @@
 
 #include "ppo/config.h"
 #include "ppo/trainer.h"
+#include "util/run_files.h"
 
 namespace fs = std::filesystem;
 using namespace kerb::ppo;
@@ -82,9 +82,8 @@ int main(int argc, char** argv) {
       if (!steps.empty()) set_key(cfg, "total_steps", steps);
       if (!threads.empty()) set_key(cfg, "threads", threads);
       for (const auto& kv : sets) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos) throw std::invalid_argument("--set needs key=value, got '" + kv + "'");
-        set_key(cfg, kv.substr(0, eq), kv.substr(eq + 1));
+        const auto [key, value] = util::split_set_argument(kv);
+        set_key(cfg, key, value);
       }
     }
     validate(cfg);
@@ -92,19 +91,8 @@ int main(int argc, char** argv) {
       std::cout << to_yaml(cfg);
       return 0;
     }
-    std::string dir = resume;
-    if (dir.empty()) {
-      dir = out;
-      if (dir.empty()) {
-        const std::time_t now = std::time(nullptr);
-        char stamp[32];
-        std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-        dir = fmt::format("runs/{}-{}-seed{}-{}", cfg.env, cfg.continuous ? "continuous" : "discrete", cfg.seed, stamp);
-      }
-      if (fs::exists(dir + "/checkpoint.bin"))
-        throw std::invalid_argument("'" + dir + "' already holds a run; continue it with --resume " + dir +
-                                    " or choose another --out");
-    }
+    const std::string name = fmt::format("{}-{}-seed{}", cfg.env, cfg.continuous ? "continuous" : "discrete", cfg.seed);
+    const std::string dir = resume.empty() ? util::new_run_dir(out, name) : resume;
     Trainer trainer(cfg, dir, RunInfo{command});
     util::install_pause_handlers();  // the first signal pauses at the end of the update (checkpoint, exit 75)
     return trainer.run(!resume.empty(), stop_after);

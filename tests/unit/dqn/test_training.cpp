@@ -11,6 +11,7 @@
 #include "../cli_run.h"
 #include "dqn/trainer.h"
 #include "util/csv_table.h"
+#include "util/file_io.h"
 
 using namespace kerb::dqn;
 namespace fs = std::filesystem;
@@ -34,12 +35,7 @@ DqnConfig small() {
   return c;
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& p) { return kerb::util::read_file(p.string()); }
 
 // updates.csv without its timing columns (time_s, steps_per_s).
 std::vector<std::vector<double>> untimed(const fs::path& p) {
