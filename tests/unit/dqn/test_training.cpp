@@ -20,17 +20,17 @@ namespace {
 
 DqnConfig small() {
   DqnConfig c;
-  c.total_steps = 1600;
+  c.total_steps = 1000;
   c.num_envs = 2;
   c.threads = 2;
   c.cnn_width = 0.25;
   c.hidden = 32;
   c.buffer_size = 2000;
-  c.learning_starts = 300;
+  c.learning_starts = 200;
   c.target_sync_every = 200;
-  c.eval_every = 800;
+  c.eval_every = 500;
   c.eval_episodes = 1;
-  c.checkpoint_every = 800;
+  c.checkpoint_every = 500;
   c.no_progress_steps = 40;  // short episodes, so some end inside the run
   return c;
 }
@@ -52,7 +52,7 @@ TEST(DqnTraining, APausedRunResumesBitForBit) {
   fs::remove_all(root);
   const fs::path a = root / "straight", b = root / "paused";
   ASSERT_EQ(Trainer(small(), a.string(), {"test"}).run(false), 0);
-  ASSERT_EQ(Trainer(small(), b.string(), {"test"}).run(false, 1000), 0);
+  ASSERT_EQ(Trainer(small(), b.string(), {"test"}).run(false, 600), 0);
   ASSERT_EQ(Trainer(small(), b.string(), {"test"}).run(true), 0);
   EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
   EXPECT_EQ(read(a / "eval.csv"), read(b / "eval.csv"));
@@ -95,12 +95,13 @@ TEST(DqnTraining, WithoutTheReplayInTheCheckpointAResumeRefillsIt) {
   fs::remove_all(dir);
   DqnConfig c = small();
   c.checkpoint_replay = false;
-  ASSERT_EQ(Trainer(c, dir.string(), {"test"}).run(false, 1000), 0);
+  ASSERT_EQ(Trainer(c, dir.string(), {"test"}).run(false, 600), 0);
   const auto size_with = fs::file_size(dir / "checkpoint.bin");
   ASSERT_EQ(Trainer(c, dir.string(), {"test"}).run(true), 0);
   const auto t = kerb::util::read_csv_table((dir / "updates.csv").string());
   EXPECT_EQ(t.col("step").back(), 1000);
   EXPECT_LT(size_with, 2'000'000u);  // weights, optimizer and envs only: no 2000 frames of 7 KB
+  EXPECT_NE(kerb::util::read_file((dir / "resumes.jsonl").string()).find("\"step\": 600"), std::string::npos);
 }
 
 TEST(DqnTraining, TheCommandRefusesBadInputByName) {

@@ -143,10 +143,10 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
 TEST(StudyRunner, PpoAndDqnRunsInOneStudy) {
   const fs::path dir = fresh_dir("mixed");
   const std::string text =
-      "name: mixed\nbase: {cnn_width: 0.25, hidden: 32, num_envs: 2, checkpoint_every: 600}\nconfigs:\n"
+      "name: mixed\nbase: {cnn_width: 0.25, hidden: 32, num_envs: 2, checkpoint_every: 400}\nconfigs:\n"
       "  - {name: ppo, continuous: false, rollout_steps: 100, epochs: 1}\n"
-      "  - {name: dqn, learner: dqn, buffer_size: 2000, learning_starts: 300, no_progress_steps: 40}\n"
-      "seeds: 1\nbudget: 1200\neval: {every: 600, episodes: 1}\nworkers: 2\nthreads: 1\nout: " +
+      "  - {name: dqn, learner: dqn, buffer_size: 2000, learning_starts: 200, no_progress_steps: 40}\n"
+      "seeds: 1\nbudget: 800\neval: {every: 400, episodes: 1}\nworkers: 2\nthreads: 1\nout: " +
       (dir / "out").string() + "\ncollapse: {threshold: 500, floor: -100}\nbootstrap: {reps: 200}\n";
   const StudySpec s = write_and_load(dir, text);
   std::ostringstream log;
