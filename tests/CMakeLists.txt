@@ -86,6 +86,7 @@ add_executable(kerb_mujoco_tests
 target_link_libraries(kerb_mujoco_tests PRIVATE kerb_env kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(kerb_mujoco_tests PRIVATE
   KERB_MUJOCO_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/mujoco-vectors"
+  KERB_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz"
   KERB_LOCOMOTION_BIN="$<TARGET_FILE:locomotion>")
 add_dependencies(kerb_mujoco_tests locomotion)
 gtest_discover_tests(kerb_mujoco_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

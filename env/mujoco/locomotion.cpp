@@ -256,6 +256,11 @@ LocomotionStep Locomotion::step(const double* action) {
     r.terminated = cfg_.terminate_when_unhealthy && !info.healthy;
   }
   r.truncated = steps_ >= cfg_.max_episode_steps;
+  bool finite = std::isfinite(r.reward);
+  for (double v : obs_) finite = finite && std::isfinite(v);
+  if (!finite)
+    throw std::runtime_error(model_.path() + ": the simulation became unstable at step " + std::to_string(steps_) +
+                             " (a non-finite reward or observation); check the model's timestep, masses and joints");
   return r;
 }
 

@@ -89,7 +89,9 @@ class Locomotion {
 
   // seed: numpy's default_rng(seed); nullopt continues the stream (a fresh random seed the first time).
   const std::vector<double>& reset(std::optional<std::uint64_t> seed = std::nullopt);
-  // action: action_size() values. Throws std::invalid_argument naming a NaN or infinite component.
+  // action: action_size() values. Throws std::invalid_argument naming a NaN or infinite component,
+  // and std::runtime_error naming the model file when the step's reward or observation is not
+  // finite (a model whose physics blows up: MuJoCo only warns, and a learner would train on NaN).
   LocomotionStep step(const double* action);
   const std::vector<double>& observation() const { return obs_; }
 

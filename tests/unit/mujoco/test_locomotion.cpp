@@ -272,6 +272,24 @@ TEST(Locomotion, BadInputIsAClearError) {
     EXPECT_GT(what.size(), bad.string().size() + 20) << "MuJoCo's own message is missing: " << what;
   }
 
+  // A model that loads but whose physics blows up (found by fuzzing: Kerb's Walker2d file, mangled,
+  // with a 5 s timestep, loaded as the Hopper) is an error naming the file, not a NaN reward handed
+  // to a learner.
+  const std::string unstable = KERB_FUZZ_REGRESSIONS_DIR "/mujoco_unstable_hopper.xml";
+  cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kHopper);
+  cfg.model_path = unstable;
+  ke::Locomotion blows_up(cfg);
+  blows_up.reset(1);
+  const std::vector<double> zero(static_cast<std::size_t>(blows_up.action_size()), 0.0);
+  try {
+    blows_up.step(zero.data());
+    FAIL() << "a model whose simulation blows up stepped to a finite reward";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(unstable), std::string::npos) << what;
+    EXPECT_NE(what.find("unstable"), std::string::npos) << what;
+  }
+
   cfg = ke::LocomotionConfig::defaults(ke::LocomotionTask::kHopper);
   cfg.use_contact_forces = true;
   EXPECT_THROW(ke::Locomotion{cfg}, std::invalid_argument);
