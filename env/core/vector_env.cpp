@@ -1,5 +1,6 @@
 #include "env/core/vector_env.h"
 
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <istream>
@@ -96,6 +97,8 @@ void VectorEnv::load_state(std::istream& in) {
     if (len % action_width_ != 0 || len > (1u << 26)) r.fail("corrupted (action count)");
     since_reset_[i].resize(len);
     r.bytes(since_reset_[i].data(), len * sizeof(float), "actions");
+    for (float a : since_reset_[i])
+      if (!std::isfinite(a)) r.fail("corrupted (an action to replay is not finite)");
     envs_[i]->load_state(in);
   }
   const std::size_t ob = spec().obs_bytes();
@@ -105,7 +108,12 @@ void VectorEnv::load_state(std::istream& in) {
     for (std::size_t k = 0; k < since_reset_[i].size(); k += action_width_) envs_[i]->step(&since_reset_[i][k], o);
     results_[i] = EnvStep{};
   };
-  run(job);
+  // An action the env refuses (out of its range) means the saved state is not one this run made.
+  try {
+    run(job);
+  } catch (const std::exception& e) {
+    r.fail(std::string("corrupted (its actions do not replay: ") + e.what() + ")");
+  }
 }
 
 }  // namespace kerb::env

@@ -99,3 +99,25 @@ TEST(VectorEnv, ErrorsInWorkersReachTheCaller) {
   std::vector<float> act = {0.f, NAN};
   EXPECT_THROW(v.step(act.data()), std::invalid_argument);
 }
+
+// A saved state whose actions the envs refuse (found by fuzzing checkpoint.bin: a NaN torque among
+// Pendulum's replayed actions) is a corrupted state, std::runtime_error, not the env's own
+// invalid_argument escaping a checkpoint load.
+TEST(VectorEnv, AStateWithActionsTheEnvsRefuseIsCorrupted) {
+  VectorEnv a(2, [](int) { return std::make_unique<Pendulum>(); }, 1);
+  a.reset(3);
+  std::vector<float> act = {0.5f, -0.5f};
+  for (int t = 0; t < 5; ++t) a.step(act.data());
+  std::stringstream ss;
+  a.save_state(ss);
+  std::string state = ss.str();
+  const float nan = NAN;
+  std::memcpy(state.data() + 4 * sizeof(std::uint64_t), &nan, sizeof nan);  // env 0's first action
+  std::stringstream corrupted(state);
+  try {
+    a.load_state(corrupted);
+    FAIL() << "a NaN action in the saved state was replayed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+}
