@@ -47,9 +47,10 @@ struct DqnConfig {
   // exploration
   double eps_start = 1.0, eps_end = 0.01;
   double eps_fraction = 0.1;  // of total_steps over which ε decays linearly
-  // network
-  double cnn_width = 1.0;
-  int hidden = 512;
+  // network: the half-width Nature CNN, as ppo-train's default (4x fewer FLOPs than the full one,
+  // ~2x the agent steps per second here while learning)
+  double cnn_width = 0.5;
+  int hidden = 256;
   // evaluation and checkpoints
   long eval_every = 100'000;
   int eval_episodes = 10;
