@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -26,14 +27,12 @@ long FrameReplay::push(int e, const std::uint8_t* obs, std::uint8_t flags) {
   EnvStream& s = envs_[e];
   const long j = s.head++;
   const long cap = static_cast<long>(per_env_);
-  // The slot's old entry goes, and with it the stack of the entry stack-1 after it (the ones in
-  // between lost theirs at the previous pushes).
+  // The slot's old entry goes, and with it every entry whose stack may reach back to it: the
+  // stack - 1 after it (after the first wrap most lost theirs at earlier pushes already).
   const std::size_t k = slot_index(e, j);
-  if (j >= cap) {
-    tree_.set(k, 0);
-    const long broken = j - cap + cfg_.stack - 1;
-    if (cfg_.stack > 1 && broken < j) tree_.set(slot_index(e, broken), 0);
-  }
+  if (j >= cap)
+    for (long b = j - cap; b < j - cap + cfg_.stack; ++b)
+      if (tree_.get(slot_index(e, b)) > 0) tree_.set(slot_index(e, b), 0);
   std::memcpy(frames_.data() + k * cfg_.frame_bytes, obs + (cfg_.stack - 1) * cfg_.frame_bytes, cfg_.frame_bytes);
   slots_[k] = Slot{j, 0.f, 0, flags};
   return j;
@@ -181,21 +180,70 @@ void FrameReplay::load(util::BinaryReader& r) {
   for (EnvStream& s : envs_) {
     r.get(s.head, "replay streams"), r.get(s.episode_first, "replay streams");
     s.open = r.pod<std::uint8_t>("replay streams") != 0;
-    if (s.head < 0 || s.episode_first < 0 || s.episode_first >= std::max(1L, s.head)) r.fail("corrupted (replay streams)");
+    if (s.head < 0 || s.episode_first < 0 || s.episode_first >= std::max(1L, s.head) || (s.head == 0 && s.open))
+      r.fail("corrupted (replay streams)");
   }
   r.bytes(slots_.data(), slots_.size() * sizeof(Slot), "replay transitions");
+  // Each env's ring holds exactly its last per_env entries (unwritten slots none) with rewards a
+  // return can sum; its open episode began with a start and has not had its final observation, and
+  // a closed one has.
+  for (int e = 0; e < cfg_.num_envs; ++e) {
+    const EnvStream& s = envs_[e];
+    const long per = static_cast<long>(per_env_);
+    for (long o = 0; o < per; ++o) {
+      const long held = s.head <= per ? (o < s.head ? o : -1) : s.head - per + ((o - s.head % per) % per + per) % per;
+      const Slot& slot = slots_[slot_index(e, o)];
+      // (A reward so large that n of them overflow a float's return is no env's.)
+      if (slot.entry != held || !(std::abs(slot.reward) <= std::numeric_limits<float>::max() / cfg_.n_step))
+        r.fail("corrupted (a replay slot)");
+    }
+    if (s.head == 0) continue;
+    const bool final = slots_[slot_index(e, s.head - 1)].flags & kFinal;
+    if (s.open == final || (stored(e, s.episode_first) && !(slots_[slot_index(e, s.episode_first)].flags & kEpisodeStart)))
+      r.fail("corrupted (replay streams)");
+  }
   r.bytes(frames_.data(), frames_.size(), "replay frames");
   tree_.load(r);
   r.get(max_priority_, "replay priorities");
   if (!(max_priority_ > 0) || !std::isfinite(max_priority_)) r.fail("corrupted (replay priorities)");
-  // A sampleable slot must hold an entry of its own env's ring.
+  // A sampleable slot must hold an entry of its own env's ring whose whole stack is still stored (as
+  // push() keeps it), and every slot its sample reads (the stack, the n steps, the bootstrap's
+  // stack) must hold the entry it stands for.
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     if (tree_.get(k) == 0) continue;
-    const EnvStream& s = envs_[k / per_env_];
+    const int e = static_cast<int>(k / per_env_);
     const long entry = slots_[k].entry;
-    if (entry < 0 || entry >= s.head || entry < s.head - static_cast<long>(per_env_) || slot_index(static_cast<int>(k / per_env_), entry) != k)
+    if (!stored(e, entry) || slot_index(e, entry) != k || entry - (cfg_.stack - 1) < envs_[e].head - static_cast<long>(per_env_) ||
+        !sample_readable(e, entry))
       r.fail("corrupted (a replay slot)");
   }
+}
+
+bool FrameReplay::stored(int e, long entry) const {
+  const EnvStream& s = envs_[e];
+  return entry >= 0 && entry < s.head && entry >= s.head - static_cast<long>(per_env_) &&
+         slots_[slot_index(e, entry)].entry == entry;
+}
+
+bool FrameReplay::stack_readable(int e, long entry) const {
+  long cur = entry;
+  for (int r = cfg_.stack - 1; r >= 0; --r) {
+    if (!stored(e, cur)) return false;
+    if (!(slots_[slot_index(e, cur)].flags & kEpisodeStart)) --cur;
+  }
+  return true;
+}
+
+// What assemble() reads for entry t, checked without reading anything that is not stored.
+bool FrameReplay::sample_readable(int e, long t) const {
+  if (!stack_readable(e, t)) return false;
+  for (int m = 0; m < cfg_.n_step; ++m) {
+    if (!stored(e, t + m)) return false;
+    const Slot& s = slots_[slot_index(e, t + m)];
+    if (s.flags & kTerminated) return true;
+    if ((s.flags & kTruncated) || m == cfg_.n_step - 1) return stack_readable(e, t + m + 1);
+  }
+  return true;
 }
 
 }  // namespace kerb::dqn

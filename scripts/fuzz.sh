@@ -18,7 +18,7 @@ if ! grep -q "^KERB_FUZZ:BOOL=ON" "$dir/CMakeCache.txt" 2>/dev/null; then
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" -DKERB_FUZZ=ON \
     -DKERB_BUILD_TESTS=OFF -DKERB_BUILD_BENCHMARKS=OFF -DKERB_PYTHON=OFF >/dev/null
 fi
-targets=(config study track model checkpoint actions mujoco_model)
+targets=(config study track model checkpoint replay actions mujoco_model)
 cmake --build "$dir" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 for t in "${targets[@]}"; do
   work=$(mktemp -d)

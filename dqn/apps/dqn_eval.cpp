@@ -9,10 +9,12 @@
 #include "dqn/evaluate.h"
 #include "dqn/trainer.h"
 #include "util/file_io.h"
+#include "util/subnormals.h"
 
 using namespace kerb::dqn;
 
 int main(int argc, char** argv) {
+  kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
   CLI::App app{"dqn-eval: evaluate a trained DQN run on held-out tracks"};
   std::string dir, video, out;
   int episodes = 100;

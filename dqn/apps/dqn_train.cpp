@@ -11,11 +11,13 @@
 #include "dqn/config.h"
 #include "dqn/trainer.h"
 #include "util/run_files.h"
+#include "util/subnormals.h"
 
 using namespace kerb::dqn;
 namespace util = kerb::util;
 
 int main(int argc, char** argv) {
+  kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
   CLI::App app{"dqn-train: Double DQN with prioritized replay on CarRacing's five discrete actions"};
   bool print_config = false;
   std::string config_file, out, resume;

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "util/subnormals.h"
+
 namespace kerb::env {
 
 double EpisodeScores::mean() const {
@@ -51,11 +53,18 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
   EpisodeScores res;
   for (int ep = 0; ep < episodes; ++ep) {
     const std::uint64_t seed = seed_base + static_cast<std::uint64_t>(ep);
-    e.reset(seed, obs.data());
+    {
+      const util::IeeeSubnormals physics_mode;
+      e.reset(seed, obs.data());
+    }
     if (observer.on_start) observer.on_start(ep);
     while (true) {
       act(obs.data(), action.data());
-      const EnvStep r = e.step(action.data(), obs.data());
+      EnvStep r;
+      {
+        const util::IeeeSubnormals physics_mode;
+        r = e.step(action.data(), obs.data());
+      }
       if (observer.on_step) observer.on_step(ep);
       if (r.episode_done) {
         res.returns.push_back(r.episode_return);

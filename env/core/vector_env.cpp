@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "util/binary_io.h"
+#include "util/subnormals.h"
 
 namespace kerb::env {
 
@@ -34,6 +35,7 @@ void VectorEnv::run(const std::function<void(int)>& job) {
   errors_.assign(n_, nullptr);  // no allocation after the first run
 #pragma omp parallel for num_threads(threads_) schedule(static, 1) if (threads_ > 1)
   for (int i = 0; i < n_; ++i) {
+    const util::IeeeSubnormals physics_mode;
     try {
       job(i);
     } catch (...) {

@@ -10,10 +10,12 @@
 #include "ppo/actor_critic.h"
 #include "ppo/evaluate.h"
 #include "ppo/trainer.h"
+#include "util/subnormals.h"
 
 using namespace kerb::ppo;
 
 int main(int argc, char** argv) {
+  kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
   CLI::App app{"ppo-eval: evaluate a trained run on held-out tracks"};
   std::string dir, video, out;
   int episodes = 100;

@@ -15,12 +15,14 @@
 #include "ppo/config.h"
 #include "ppo/trainer.h"
 #include "util/run_files.h"
+#include "util/subnormals.h"
 
 namespace fs = std::filesystem;
 using namespace kerb::ppo;
 namespace util = kerb::util;
 
 int main(int argc, char** argv) {
+  kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
   CLI::App app{"ppo-train: PPO on CarRacing, Pendulum or a MuJoCo locomotion task"};
   bool continuous = false, discrete = false, print_config = false;
   std::string env_name, config_file, out, resume;

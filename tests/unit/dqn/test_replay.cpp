@@ -116,6 +116,67 @@ TEST(FrameReplay, RingWrapRetiresTransitionsWhoseStacksWereOverwritten) {
   EXPECT_THROW(rp.stack_of(0, 28, s.data()), std::out_of_range);
 }
 
+// With a stack of 4, the first push past the ring's end overwrites entry 0, which the stacks of
+// entries 1, 2 and 3 repeat: all three must stop being sampleable, not only entry 3.
+TEST(FrameReplay, TheFirstRingWrapRetiresEveryStackThatHeldTheOverwrittenFrame) {
+  const long cap = 12;
+  ReplayConfig c = tiny(1, cap);
+  c.stack = 4;
+  for (int pushes = 1; pushes <= 6; ++pushes) {
+    FrameReplay rp(c);
+    Stacker st{4, {}};
+    rp.start_episode(0, st.reset(0).data());
+    for (int k = 1; k < cap + pushes; ++k) rp.add_step(0, 0, 1, false, false, st.push(static_cast<std::uint8_t>(k)).data());
+    std::vector<std::uint8_t> s(4);
+    const long head = rp.entries(0);
+    for (long e = head - cap; e < head - 1; ++e) {
+      if (rp.priority(rp.index_of(0, e)) == 0) continue;
+      rp.stack_of(0, e, s.data());
+      for (int r = 0; r < 4; ++r) EXPECT_EQ(s[r], std::max(0L, e - 3 + r)) << "entry " << e << " after " << pushes;
+    }
+    EXPECT_EQ(rp.size(), static_cast<std::size_t>(cap - 4)) << pushes;  // 3 broken stacks, and the newest awaits its step
+  }
+}
+
+// A checkpoint's buffer (checksum intact) whose sampleable transition would read an entry the ring
+// does not hold is refused on loading, not thrown from a later sample.
+TEST(FrameReplay, ALoadedTransitionThatReadsAnUnstoredEntryIsCorrupted) {
+  ReplayConfig c = tiny(2, 12);
+  FrameReplay rp(c);
+  Stacker st{2, {}};
+  rp.start_episode(0, st.reset(0).data());
+  for (int k = 1; k <= 5; ++k) rp.add_step(0, 0, 1, false, false, st.push(static_cast<std::uint8_t>(k)).data());
+  std::ostringstream out;
+  kerb::util::BinaryWriter w(out);
+  rp.save(w);
+  std::string bytes = out.str();
+  // The stream's head (after the 4 shape fields) goes back by two: entries 4 and 5 vanish, and the
+  // sampleable entries 2 and 3 bootstrap from them.
+  long head;
+  std::memcpy(&head, bytes.data() + 4 * sizeof(long), sizeof head);
+  ASSERT_EQ(head, 6);
+  head = 4;
+  std::memcpy(bytes.data() + 4 * sizeof(long), &head, sizeof head);
+  auto load = [&](const std::string& b) {
+    std::ostringstream f;
+    kerb::util::BinaryWriter fw(f);
+    fw.bytes(b.data(), b.size());
+    fw.finish("replay");
+    std::istringstream in(f.str());
+    kerb::util::BinaryReader r(in, "the replay");
+    FrameReplay again(c);
+    again.load(r);
+    r.finish();
+  };
+  EXPECT_NO_THROW(load(out.str()));
+  try {
+    load(bytes);
+    FAIL() << "loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupted (a replay slot)"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FrameReplay, ImportanceWeightsAndPrioritiesFollowTdErrors) {
   ReplayConfig c = tiny(1);
   c.prioritized = true;
