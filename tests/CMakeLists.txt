@@ -108,6 +108,6 @@ add_executable(kerb_dqn_tests unit/dqn/test_sum_tree.cpp unit/dqn/test_replay.cp
   unit/dqn/test_training.cpp)
 target_link_libraries(kerb_dqn_tests PRIVATE kerb_dqn kerb_flags GTest::gtest_main)
 target_compile_definitions(kerb_dqn_tests PRIVATE KERB_DQN_TRAIN_BIN="$<TARGET_FILE:dqn-train>"
-  KERB_DQN_EVAL_BIN="$<TARGET_FILE:dqn-eval>")
+  KERB_DQN_EVAL_BIN="$<TARGET_FILE:dqn-eval>" KERB_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz")
 add_dependencies(kerb_dqn_tests dqn-train dqn-eval)
 gtest_discover_tests(kerb_dqn_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

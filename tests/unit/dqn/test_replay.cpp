@@ -3,6 +3,8 @@
 // pipeline produced (episode starts and ring wrap included), and what is sampleable when.
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <sstream>
@@ -290,4 +292,32 @@ TEST(FrameReplay, SaveAndLoadKeepEverySample) {
   std::stringstream s2(s.str());
   kerb::util::BinaryReader r2(s2, "replay");
   EXPECT_THROW(d.load(r2), std::runtime_error);
+}
+
+// What the replay fuzz target found (tests/data/fuzz/replay_*.bin, its inputs: the section without
+// its checksum, on the target's shape): each loaded "successfully" and then failed in a later
+// sample or push; each must be refused on loading.
+TEST(FrameReplay, TheFuzzersCorruptedBuffersAreRefusedOnLoading) {
+  ReplayConfig c;
+  c.num_envs = 2, c.capacity = 64, c.stack = 4, c.frame_bytes = 16, c.n_step = 3;
+  for (const char* name : {"replay_bootstrap_not_stored.bin", "replay_stream_inconsistent_with_ring.bin",
+                           "replay_rewards_overflow_return.bin"}) {
+    std::ifstream f(std::string(KERB_FUZZ_REGRESSIONS_DIR) + "/" + name, std::ios::binary);
+    ASSERT_TRUE(f) << name;
+    const std::string payload((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::ostringstream file;
+    kerb::util::BinaryWriter w(file);
+    w.bytes(payload.data(), payload.size());
+    w.finish("replay");
+    std::istringstream in(file.str());
+    kerb::util::BinaryReader r(in, "the replay");
+    FrameReplay rp(c);
+    try {
+      rp.load(r);
+      r.finish();
+      ADD_FAILURE() << name << " loaded";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("corrupted"), std::string::npos) << name << ": " << e.what();
+    }
+  }
 }
