@@ -32,7 +32,7 @@ long FrameReplay::push(int e, const std::uint8_t* obs, std::uint8_t flags) {
   const std::size_t k = slot_index(e, j);
   if (j >= cap)
     for (long b = j - cap; b < j - cap + cfg_.stack; ++b)
-      if (tree_.get(slot_index(e, b)) > 0) tree_.set(slot_index(e, b), 0);
+      if (const std::size_t kb = slot_index(e, b); tree_.get(kb) > 0) tree_.set(kb, 0);
   std::memcpy(frames_.data() + k * cfg_.frame_bytes, obs + (cfg_.stack - 1) * cfg_.frame_bytes, cfg_.frame_bytes);
   slots_[k] = Slot{j, 0.f, 0, flags};
   return j;
@@ -187,16 +187,17 @@ void FrameReplay::load(util::BinaryReader& r) {
   // Each env's ring holds exactly its last per_env entries (unwritten slots none) with rewards a
   // return can sum; its open episode began with a start and has not had its final observation, and
   // a closed one has.
+  const long per = static_cast<long>(per_env_);
   for (int e = 0; e < cfg_.num_envs; ++e) {
     const EnvStream& s = envs_[e];
-    const long per = static_cast<long>(per_env_);
-    for (long o = 0; o < per; ++o) {
-      const long held = s.head <= per ? (o < s.head ? o : -1) : s.head - per + ((o - s.head % per) % per + per) % per;
-      const Slot& slot = slots_[slot_index(e, o)];
+    for (long j = std::max(0L, s.head - per); j < s.head; ++j) {
+      const Slot& slot = slots_[slot_index(e, j)];
       // (A reward so large that n of them overflow a float's return is no env's.)
-      if (slot.entry != held || !(std::abs(slot.reward) <= std::numeric_limits<float>::max() / cfg_.n_step))
+      if (slot.entry != j || !(std::abs(slot.reward) <= std::numeric_limits<float>::max() / cfg_.n_step))
         r.fail("corrupted (a replay slot)");
     }
+    for (long o = s.head; o < per; ++o)
+      if (slots_[slot_index(e, o)].entry != -1) r.fail("corrupted (a replay slot)");
     if (s.head == 0) continue;
     const bool final = slots_[slot_index(e, s.head - 1)].flags & kFinal;
     if (s.open == final || (stored(e, s.episode_first) && !(slots_[slot_index(e, s.episode_first)].flags & kEpisodeStart)))
@@ -206,23 +207,22 @@ void FrameReplay::load(util::BinaryReader& r) {
   tree_.load(r);
   r.get(max_priority_, "replay priorities");
   if (!(max_priority_ > 0) || !std::isfinite(max_priority_)) r.fail("corrupted (replay priorities)");
-  // A sampleable slot must hold an entry of its own env's ring whose whole stack is still stored (as
-  // push() keeps it), and every slot its sample reads (the stack, the n steps, the bootstrap's
-  // stack) must hold the entry it stands for.
+  // A sampleable slot must hold an entry (the ring's check above makes it its own) whose whole
+  // stack is still stored, as push() keeps it, and everything its sample reads (the stack, the n
+  // steps, the bootstrap's stack) must be stored.
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     if (tree_.get(k) == 0) continue;
     const int e = static_cast<int>(k / per_env_);
     const long entry = slots_[k].entry;
-    if (!stored(e, entry) || slot_index(e, entry) != k || entry - (cfg_.stack - 1) < envs_[e].head - static_cast<long>(per_env_) ||
-        !sample_readable(e, entry))
+    if (entry < 0 || entry - (cfg_.stack - 1) < envs_[e].head - per || !sample_readable(e, entry))
       r.fail("corrupted (a replay slot)");
   }
 }
 
+// Env e's ring holds this entry (load() checks first that every slot holds the entry its position says).
 bool FrameReplay::stored(int e, long entry) const {
   const EnvStream& s = envs_[e];
-  return entry >= 0 && entry < s.head && entry >= s.head - static_cast<long>(per_env_) &&
-         slots_[slot_index(e, entry)].entry == entry;
+  return entry >= 0 && entry < s.head && entry >= s.head - static_cast<long>(per_env_);
 }
 
 bool FrameReplay::stack_readable(int e, long entry) const {

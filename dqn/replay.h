@@ -95,7 +95,7 @@ class FrameReplay {
     return static_cast<std::size_t>(e) * per_env_ + static_cast<std::size_t>(entry % static_cast<long>(per_env_));
   }
   long push(int e, const std::uint8_t* obs, std::uint8_t flags);
-  bool stored(int e, long entry) const;  // env e's slot for entry holds it
+  bool stored(int e, long entry) const;  // within env e's ring (load() checks the ring's contents first)
   bool stack_readable(int e, long entry) const;
   bool sample_readable(int e, long entry) const;
   void make_ready(int e, long entry);

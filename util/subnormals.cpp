@@ -22,8 +22,7 @@ void set_mode(unsigned int) {}
 }  // namespace
 
 void flush_subnormals_in_all_threads() {
-  set_mode(get_mode() | kFlushBits);
-#pragma omp parallel num_threads(omp_get_max_threads())
+#pragma omp parallel num_threads(omp_get_max_threads())  // the calling thread is one of the team
   set_mode(get_mode() | kFlushBits);
 }
 

@@ -3,8 +3,6 @@
 // pipeline produced (episode starts and ring wrap included), and what is sampleable when.
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <random>
 #include <sstream>
@@ -13,6 +11,7 @@
 
 #include "dqn/replay.h"
 #include "env/carracing/carracing_agent_env.h"
+#include "util/file_io.h"
 
 using namespace kerb::dqn;
 
@@ -35,6 +34,19 @@ ReplayConfig tiny(int n_step, long capacity = 100) {
   c.num_envs = 1, c.capacity = capacity, c.stack = 2, c.frame_bytes = 1, c.n_step = n_step, c.gamma = 0.5;
   c.prioritized = false;
   return c;
+}
+
+// Loads a replay section given without its checksum, as checkpoint.bin holds it: the checksum
+// appended, read back through the checkpoint's reader.
+void load_section(FrameReplay& rp, const std::string& payload) {
+  std::ostringstream file;
+  kerb::util::BinaryWriter w(file);
+  w.bytes(payload.data(), payload.size());
+  w.finish("replay");
+  std::istringstream in(file.str());
+  kerb::util::BinaryReader r(in, "the replay");
+  rp.load(r);
+  r.finish();
 }
 
 }  // namespace
@@ -160,15 +172,8 @@ TEST(FrameReplay, ALoadedTransitionThatReadsAnUnstoredEntryIsCorrupted) {
   head = 4;
   std::memcpy(bytes.data() + 4 * sizeof(long), &head, sizeof head);
   auto load = [&](const std::string& b) {
-    std::ostringstream f;
-    kerb::util::BinaryWriter fw(f);
-    fw.bytes(b.data(), b.size());
-    fw.finish("replay");
-    std::istringstream in(f.str());
-    kerb::util::BinaryReader r(in, "the replay");
     FrameReplay again(c);
-    again.load(r);
-    r.finish();
+    load_section(again, b);
   };
   EXPECT_NO_THROW(load(out.str()));
   try {
@@ -302,19 +307,10 @@ TEST(FrameReplay, TheFuzzersCorruptedBuffersAreRefusedOnLoading) {
   c.num_envs = 2, c.capacity = 64, c.stack = 4, c.frame_bytes = 16, c.n_step = 3;
   for (const char* name : {"replay_bootstrap_not_stored.bin", "replay_stream_inconsistent_with_ring.bin",
                            "replay_rewards_overflow_return.bin"}) {
-    std::ifstream f(std::string(KERB_FUZZ_REGRESSIONS_DIR) + "/" + name, std::ios::binary);
-    ASSERT_TRUE(f) << name;
-    const std::string payload((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    std::ostringstream file;
-    kerb::util::BinaryWriter w(file);
-    w.bytes(payload.data(), payload.size());
-    w.finish("replay");
-    std::istringstream in(file.str());
-    kerb::util::BinaryReader r(in, "the replay");
+    const std::string payload = kerb::util::read_file(std::string(KERB_FUZZ_REGRESSIONS_DIR) + "/" + name);
     FrameReplay rp(c);
     try {
-      rp.load(r);
-      r.finish();
+      load_section(rp, payload);
       ADD_FAILURE() << name << " loaded";
     } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find("corrupted"), std::string::npos) << name << ": " << e.what();
