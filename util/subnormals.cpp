@@ -21,8 +21,12 @@ void set_mode(unsigned int) {}
 
 }  // namespace
 
+// Both steps are needed: LLVM's libomp restores the calling thread's MXCSR when a parallel region
+// ends (and copies it into its workers at each region's start), so only a mode set outside the
+// region lasts there; GCC's libgomp copies nothing, so its workers must each set their own.
 void flush_subnormals_in_all_threads() {
-#pragma omp parallel num_threads(omp_get_max_threads())  // the calling thread is one of the team
+  set_mode(get_mode() | kFlushBits);
+#pragma omp parallel num_threads(omp_get_max_threads())
   set_mode(get_mode() | kFlushBits);
 }
 
