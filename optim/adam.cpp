@@ -58,7 +58,35 @@ void Adam::reset_state() {
 
 void Adam::reset_timestep() { counters_[0] = 0; }
 
-void Adam::update(float* p, const float* g, StepDiagnostics& d) {
+namespace {
+
+struct AdamCoefficients {
+  float b1, b2, one_b1, one_b2, step_size, inv_bc2, eps, wd, decay;
+};
+
+// One loop per combination of options, with no branch inside, so the compiler vectorises it; each
+// coordinate goes through the same float operations in every variant.
+template <bool kCoupled, bool kAmsgrad>
+void adam_coordinates(std::size_t n, float* __restrict p, const float* __restrict g, float* __restrict m,
+                      float* __restrict v, float* __restrict vmax, const AdamCoefficients& k) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float old = p[i];
+    const float gi = kCoupled ? g[i] + k.wd * old : g[i];
+    m[i] = k.b1 * m[i] + k.one_b1 * gi;
+    v[i] = k.b2 * v[i] + k.one_b2 * gi * gi;
+    float second = v[i];
+    if constexpr (kAmsgrad) {
+      vmax[i] = std::max(vmax[i], v[i]);
+      second = vmax[i];
+    }
+    const float denom = std::sqrt(second) * k.inv_bc2 + k.eps;
+    p[i] = old * k.decay - k.step_size * m[i] / denom;
+  }
+}
+
+}  // namespace
+
+void Adam::update(float* p, const float* g) {
   if (cfg_.reset_every > 0 && counters_[1] >= cfg_.reset_every) {
     cfg_.reset_kind == AdamReset::kFull ? reset_state() : reset_timestep();
     counters_[1] = 0;
@@ -77,20 +105,14 @@ void Adam::update(float* p, const float* g, StepDiagnostics& d) {
   const float wd = static_cast<float>(cfg_.weight_decay);
   const bool coupled = wd != 0 && !cfg_.decoupled_weight_decay;
   const float decay = cfg_.decoupled_weight_decay ? static_cast<float>(1 - lr_ * cfg_.weight_decay) : 1.f;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const float old = p[i];
-    const float gi = coupled ? g[i] + wd * old : g[i];
-    m_[i] = b1 * m_[i] + one_b1 * gi;
-    v_[i] = b2 * v_[i] + one_b2 * gi * gi;
-    float second = v_[i];
-    if (cfg_.amsgrad) {
-      vmax_[i] = std::max(vmax_[i], v_[i]);
-      second = vmax_[i];
-    }
-    const float denom = std::sqrt(second) * inv_bc2 + eps;
-    const float np = old * decay - ss * m_[i] / denom;
-    p[i] = np;
-    account(double(np) - double(old), d);
+  const AdamCoefficients k{b1, b2, one_b1, one_b2, ss, inv_bc2, eps, wd, decay};
+  float* const vmax = cfg_.amsgrad ? vmax_.data() : nullptr;
+  if (coupled) {
+    if (cfg_.amsgrad) adam_coordinates<true, true>(n_, p, g, m_.data(), v_.data(), vmax, k);
+    else adam_coordinates<true, false>(n_, p, g, m_.data(), v_.data(), vmax, k);
+  } else {
+    if (cfg_.amsgrad) adam_coordinates<false, true>(n_, p, g, m_.data(), v_.data(), vmax, k);
+    else adam_coordinates<false, false>(n_, p, g, m_.data(), v_.data(), vmax, k);
   }
 }
 

@@ -45,7 +45,7 @@ class Adam final : public Optimizer {
   std::span<const float> second_moment() const { return v_; }
 
  protected:
-  void update(float* params, const float* grads, StepDiagnostics& d) override;
+  void update(float* params, const float* grads) override;
   std::span<const std::span<float>> state_buffers() override { return views_; }
   std::span<std::int64_t> state_counters() override { return counters_; }
 

@@ -1,5 +1,6 @@
 #include "optim/optimizer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +16,18 @@ namespace {
 
 const std::string kMagic = "KERBOPT1";
 constexpr std::uint32_t kVersion = 1;
+constexpr int kLanes = 8;
+
+// sum of x_i^2 in double, over kLanes partial sums (see measure_step).
+double sum_of_squares(const float* x, std::size_t n) {
+  double s[kLanes] = {};
+  const std::size_t whole = n - n % kLanes;
+  for (std::size_t i = 0; i < whole; i += kLanes)
+    for (int l = 0; l < kLanes; ++l) s[l] += double(x[i + l]) * x[i + l];
+  for (std::size_t i = whole; i < n; ++i) s[0] += double(x[i]) * x[i];
+  for (int l = 1; l < kLanes; ++l) s[0] += s[l];
+  return s[0];
+}
 
 }  // namespace
 
@@ -30,15 +43,32 @@ StepDiagnostics Optimizer::step(std::span<float> params, std::span<const float> 
                                 std::to_string(grads.size()) + " gradients; this optimizer was made for " +
                                 std::to_string(n_));
   StepDiagnostics d;
-  double g2 = 0;
-  for (std::size_t i = 0; i < n_; ++i) g2 += double(grads[i]) * grads[i];
-  d.grad_norm = std::sqrt(g2);
+  d.grad_norm = std::sqrt(sum_of_squares(grads.data(), n_));
   ++t_;
-  update(params.data(), grads.data(), d);
-  d.update_norm = std::sqrt(d.update_norm);
-  d.max_step_over_lr /= lr_;
-  d.frac_step_exceeds_lr = n_ ? d.frac_step_exceeds_lr / static_cast<double>(n_) : 0;
+  std::copy(params.begin(), params.end(), before_.begin());
+  update(params.data(), grads.data());
+  measure_step(params.data(), d);
   return d;
+}
+
+// Over kLanes interleaved partial results, which the compiler keeps in one vector register each:
+// a single running double sum is a chain of dependent adds, and it was most of Adam's time.
+void Optimizer::measure_step(const float* params, StepDiagnostics& d) const {
+  double sq[kLanes] = {}, max[kLanes] = {}, over[kLanes] = {};
+  const std::size_t whole = n_ - n_ % kLanes;
+  const auto add = [&](std::size_t i, int lane) {
+    const double a = std::fabs(double(params[i]) - double(before_[i]));
+    sq[lane] += a * a;
+    max[lane] = a > max[lane] ? a : max[lane];
+    over[lane] += a > lr_ ? 1.0 : 0.0;
+  };
+  for (std::size_t i = 0; i < whole; i += kLanes)
+    for (int l = 0; l < kLanes; ++l) add(i + l, l);
+  for (std::size_t i = whole; i < n_; ++i) add(i, 0);
+  for (int l = 1; l < kLanes; ++l) sq[0] += sq[l], max[0] = std::max(max[0], max[l]), over[0] += over[l];
+  d.update_norm = std::sqrt(sq[0]);
+  d.max_step_over_lr = max[0] / lr_;
+  d.frac_step_exceeds_lr = n_ ? over[0] / static_cast<double>(n_) : 0;
 }
 
 void Optimizer::save_state(std::ostream& out) const {

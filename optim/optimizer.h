@@ -7,10 +7,11 @@
 #include <iosfwd>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace kerb::optim {
 
-// Cheap to compute in the update loop itself; the study plots them to show *why* an optimizer made
+// Measured by step() from the parameters before and after the update; the study plots them to show *why* an optimizer made
 // large steps (Dohare et al. 2023: default Adam jumps when small gradients are followed by a spike).
 struct StepDiagnostics {
   double grad_norm = 0;             // L2 norm of the gradient given to step()
@@ -21,7 +22,7 @@ struct StepDiagnostics {
 
 class Optimizer {
  public:
-  explicit Optimizer(std::size_t n, double lr) : n_(n), lr_(lr) {}
+  explicit Optimizer(std::size_t n, double lr) : n_(n), lr_(lr), before_(n) {}
   virtual ~Optimizer() = default;
 
   // Throws std::invalid_argument if the spans are not both of length size().
@@ -41,7 +42,8 @@ class Optimizer {
   void load_state(std::istream& in);
 
  protected:
-  virtual void update(float* params, const float* grads, StepDiagnostics& d) = 0;
+  // The update itself, coordinate by coordinate (a loop the compiler vectorises).
+  virtual void update(float* params, const float* grads) = 0;
   // The buffers save_state writes, in order; each of length size().
   virtual std::span<const std::span<float>> state_buffers() = 0;
   // Integer state beyond the step count (e.g. Adam's bias-correction clock), saved with the buffers.
@@ -49,17 +51,13 @@ class Optimizer {
   std::span<const std::span<float>> state_buffers_const() const {
     return const_cast<Optimizer*>(this)->state_buffers();
   }
-  // Record one coordinate's change into the diagnostics.
-  void account(double delta, StepDiagnostics& d) const {
-    const double a = delta < 0 ? -delta : delta;
-    d.update_norm += a * a;
-    if (a > d.max_step_over_lr) d.max_step_over_lr = a;
-    if (a > lr_) d.frac_step_exceeds_lr += 1;
-  }
-
   std::size_t n_;
   double lr_;
   long t_ = 0;
+
+ private:
+  void measure_step(const float* params, StepDiagnostics& d) const;
+  std::vector<float> before_;  // the parameters as step() found them
 };
 
 }  // namespace kerb::optim

@@ -35,7 +35,7 @@ void Sgd::reset_state() {
   counters_[0] = 0;
 }
 
-void Sgd::update(float* p, const float* g, StepDiagnostics& d) {
+void Sgd::update(float* p, const float* g) {
   const float lr = static_cast<float>(lr_), wd = static_cast<float>(cfg_.weight_decay);
   const float mu = static_cast<float>(cfg_.momentum), damp = static_cast<float>(1 - cfg_.dampening);
   const bool first = counters_[0] == 0;
@@ -47,7 +47,6 @@ void Sgd::update(float* p, const float* g, StepDiagnostics& d) {
       gi = cfg_.nesterov ? gi + mu * buf_[i] : buf_[i];
     }
     p[i] = old - lr * gi;
-    account(double(p[i]) - double(old), d);
   }
   counters_[0] = 1;
 }
@@ -79,7 +78,7 @@ void Rmsprop::reset_state() {
   for (auto* v : {&square_avg_, &grad_avg_, &buf_}) std::fill(v->begin(), v->end(), 0.f);
 }
 
-void Rmsprop::update(float* p, const float* g, StepDiagnostics& d) {
+void Rmsprop::update(float* p, const float* g) {
   const float lr = static_cast<float>(lr_), a = static_cast<float>(cfg_.alpha), one_a = static_cast<float>(1 - cfg_.alpha);
   const float eps = static_cast<float>(cfg_.eps), wd = static_cast<float>(cfg_.weight_decay);
   const float mu = static_cast<float>(cfg_.momentum);
@@ -100,7 +99,6 @@ void Rmsprop::update(float* p, const float* g, StepDiagnostics& d) {
     } else {
       p[i] = old - lr * gi / avg;
     }
-    account(double(p[i]) - double(old), d);
   }
 }
 

@@ -22,7 +22,7 @@ class Sgd final : public Optimizer {
   std::string name() const override { return "sgd"; }
 
  protected:
-  void update(float* params, const float* grads, StepDiagnostics& d) override;
+  void update(float* params, const float* grads) override;
   std::span<const std::span<float>> state_buffers() override { return views_; }
   std::span<std::int64_t> state_counters() override { return counters_; }
 
@@ -54,7 +54,7 @@ class Rmsprop final : public Optimizer {
   std::string name() const override { return "rmsprop"; }
 
  protected:
-  void update(float* params, const float* grads, StepDiagnostics& d) override;
+  void update(float* params, const float* grads) override;
   std::span<const std::span<float>> state_buffers() override { return views_; }
 
  private:

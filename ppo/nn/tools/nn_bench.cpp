@@ -91,12 +91,12 @@ Flops count_flops(const nn::Sequential<float>& net) {
   return f;
 }
 
-// Per layer of the Nature CNN at batch 256: forward and backward (the first layer without an input
+// Per layer of the Nature CNN at the given batch: forward and backward (the first layer without an input
 // gradient, as in training), each with its GFLOP/s, so a reader sees which layer misses the GEMM rate.
 // A conv that can run either algorithm is timed both ways (an A/B in one process); the sum counts
 // the one the network picks (pick_conv_algorithm).
-void layer_breakdown(GemmBaseline& g, int reps) {
-  const int batch = 256;
+void layer_breakdown(GemmBaseline& g, int reps, int batch, double width, int hidden) {
+  auto ch = [&](int c) { return std::max(1, static_cast<int>(c * width + 0.5)); };  // as nature_cnn rounds
   struct Entry {
     std::unique_ptr<nn::Layer<float>> layer;
     nn::Shape in;
@@ -121,13 +121,13 @@ void layer_breakdown(GemmBaseline& g, int reps) {
     s = l->output_shape();
     entries.push_back({std::move(l), in, false, true, ""});
   };
-  conv(32, 8, 4);
+  conv(ch(32), 8, 4);
   other(nn::make_activation<float>(s, "relu"));
-  conv(64, 4, 2);
+  conv(ch(64), 4, 2);
   other(nn::make_activation<float>(s, "relu"));
-  conv(64, 3, 1);
+  conv(ch(64), 3, 1);
   other(nn::make_activation<float>(s, "relu"));
-  other(nn::make_linear<float>(s, 512));
+  other(nn::make_linear<float>(s, hidden));
   std::mt19937_64 rng(1);
   double total = 0;
   fmt::print("  per layer, batch {} (forward | backward):\n", batch);
@@ -159,11 +159,18 @@ void layer_breakdown(GemmBaseline& g, int reps) {
 
 int main(int argc, char** argv) {
   CLI::App app{"nn-bench: Eigen GEMM against the Nature CNN, in one process"};
-  int threads = 1, reps = 5;
+  int threads = 1, reps = 5, layer_batch = 256, hidden = 512;
+  double width = 1.0;
   bool layers = false;
   app.add_option("--threads", threads, "Eigen threads (OpenMP)")->check(CLI::Range(1, 64));
   app.add_option("--reps", reps, "timed repetitions per figure (median)")->check(CLI::PositiveNumber);
-  app.add_flag("--layers", layers, "also time each layer's forward and backward at batch 256");
+  app.add_flag("--layers", layers, "also time each layer's forward and backward");
+  app.add_option("--batch", layer_batch, "--layers: the batch (PPO's update runs 128-sample halves)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--width", width, "--layers: the CNN's channel multiplier (ppo-train's cnn_width)")
+      ->check(CLI::Range(0.05, 4.0));
+  app.add_option("--hidden", hidden, "--layers: the linear layer's width (ppo-train's hidden)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   Eigen::setNbThreads(threads);
   omp_set_num_threads(threads);
@@ -199,6 +206,6 @@ int main(int argc, char** argv) {
       reps);
   fmt::print("  Nature CNN fwd+bwd+Adam, batch 256 {:7.1f} ms  {:7.1f} GFLOP/s  ({:4.0f}% of GEMM)\n", 1e3 * t.seconds,
              (f.fwd + f.bwd) * batch / t.seconds / 1e9, 100 * t.ratio);
-  if (layers) layer_breakdown(g, reps);
+  if (layers) layer_breakdown(g, reps, layer_batch, width, hidden);
   return 0;
 }

@@ -1,6 +1,8 @@
 // Adam against steps computed by hand (in double, from the formulas of torch.optim.Adam/AdamW),
 // the beta1 = beta2 step bound, resets, presets and validation.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <sstream>
 
@@ -32,15 +34,21 @@ struct RefAdam {
   }
 };
 
+// 37 coordinates: the update loop's vectorised body and its scalar remainder both meet the reference.
 void expect_matches_reference(const AdamConfig& cfg) {
-  const std::vector<float> grads[4] = {{0.5f, -1.0f, 2.0f}, {0.1f, -0.2f, -3.0f}, {-0.4f, 0.0f, 1.5f}, {2.0f, 1.0f, 0.01f}};
-  std::vector<float> p = {1.0f, -0.5f, 0.25f};
-  std::vector<RefAdam> ref(3, RefAdam{cfg});
+  constexpr int n = 37;
+  std::mt19937 rng(3);
+  std::normal_distribution<float> nd(0.f, 1.f);
+  std::vector<float> p(n);
+  for (float& x : p) x = nd(rng);
+  std::vector<RefAdam> ref(n, RefAdam{cfg});
   std::vector<double> rp(p.begin(), p.end());
-  Adam opt(3, cfg);
-  for (const auto& g : grads) {
+  Adam opt(n, cfg);
+  for (int step = 0; step < 6; ++step) {
+    std::vector<float> g(n);
+    for (int i = 0; i < n; ++i) g[i] = step == 2 && i % 5 == 0 ? 0.f : nd(rng) * (i % 3 == 0 ? 1e-3f : 1.f);
     opt.step(p, g);
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < n; ++i) {
       rp[i] = ref[i].step(rp[i], g[i]);
       ASSERT_NEAR(p[i], rp[i], 2e-6) << "coordinate " << i << " step " << opt.steps();
     }
@@ -90,6 +98,37 @@ TEST(Adam, FirstStepIsLrTimesSignOfGradient) {
   EXPECT_NEAR(d.grad_norm, std::sqrt(9.0 + 1e-6), 1e-6);
   EXPECT_NEAR(d.max_step_over_lr, 1.0, 1e-4);
   EXPECT_NEAR(d.update_norm, std::sqrt(2.0) * 1e-3, 1e-8);
+}
+
+// A coordinate's value cannot depend on where it sits in the buffer (in the loop's vector body or in
+// its remainder): resumed runs and thread-count comparisons rely on that.
+TEST(Adam, ACoordinateGetsTheSameBitsInALongBufferAsAlone) {
+  for (const char* preset : {"adam", "adam_ppo"}) {
+    for (const bool amsgrad : {false, true}) {
+      AdamConfig c = adam_preset(preset);
+      c.amsgrad = amsgrad;
+      c.weight_decay = amsgrad ? 1e-3 : 0;
+      constexpr int n = 45;
+      std::mt19937 rng(7);
+      std::normal_distribution<float> nd(0.f, 1.f);
+      std::vector<float> p(n);
+      for (float& x : p) x = nd(rng);
+      std::vector<float> alone = p;
+      Adam all(n, c);
+      std::vector<Adam> one;
+      one.reserve(n);
+      for (int i = 0; i < n; ++i) one.emplace_back(1, c);
+      for (int step = 0; step < 5; ++step) {
+        std::vector<float> g(n);
+        for (float& x : g) x = nd(rng);
+        all.step(p, g);
+        for (int i = 0; i < n; ++i) one[i].step(std::span<float>(&alone[i], 1), std::span<const float>(&g[i], 1));
+      }
+      for (int i = 0; i < n; ++i)
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(p[i]), std::bit_cast<std::uint32_t>(alone[i]))
+            << preset << (amsgrad ? " amsgrad" : "") << ", coordinate " << i;
+    }
+  }
 }
 
 TEST(Adam, EqualBetasBoundEveryStepWhileDefaultAdamOvershoots) {

@@ -1,5 +1,7 @@
 // SGD and RMSprop against hand-computed steps; clipping; schedules.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +44,31 @@ TEST(Sgd, PlainAndMomentumAndNesterov) {
   }
   SgdConfig bad{0.1, 0.0, 0.0, true};
   EXPECT_THROW(Sgd(1, bad), std::invalid_argument);
+}
+
+// step() measures every coordinate's change, whatever the buffer's length (its partial sums run over
+// lanes of 8: 19 coordinates leave a remainder of 3).
+TEST(StepDiagnostics, MeasureTheChangeOfEveryCoordinate) {
+  constexpr int n = 19;
+  const double lr = 0.5;
+  Sgd s(n, SgdConfig{lr});
+  std::vector<float> p(n, 0.f), g(n);
+  double sq = 0, max = 0;
+  int over = 0;
+  for (int i = 0; i < n; ++i) {
+    g[i] = (i % 2 ? -0.25f : 0.25f) * static_cast<float>(i);  // the largest, |g| = 4.5, is the last
+    const double step = std::fabs(double(-static_cast<float>(lr) * g[i]));
+    sq += step * step, max = std::max(max, step), over += step > lr;
+  }
+  const StepDiagnostics d = s.step(p, g);
+  EXPECT_DOUBLE_EQ(d.update_norm, std::sqrt(sq));
+  EXPECT_DOUBLE_EQ(d.max_step_over_lr, max / lr);
+  EXPECT_DOUBLE_EQ(d.max_step_over_lr, 4.5);
+  EXPECT_DOUBLE_EQ(d.frac_step_exceeds_lr, static_cast<double>(over) / n);
+  EXPECT_EQ(over, 14);  // |g| > 1: i = 5 .. 18
+  double g2 = 0;
+  for (float x : g) g2 += double(x) * x;
+  EXPECT_DOUBLE_EQ(d.grad_norm, std::sqrt(g2));
 }
 
 TEST(Rmsprop, PlainCenteredAndMomentum) {
