@@ -11,8 +11,9 @@
 
 namespace kerb::optim {
 
-// Measured by step() from the parameters before and after the update; the study plots them to show *why* an optimizer made
-// large steps (Dohare et al. 2023: default Adam jumps when small gradients are followed by a spike).
+// Measured by step() from the parameters before and after the update; the study plots them to show
+// *why* an optimizer made large steps (Dohare et al. 2023: default Adam jumps when small gradients
+// are followed by a spike).
 struct StepDiagnostics {
   double grad_norm = 0;             // L2 norm of the gradient given to step()
   double update_norm = 0;           // L2 norm of the parameter change
@@ -42,7 +43,7 @@ class Optimizer {
   void load_state(std::istream& in);
 
  protected:
-  // The update itself, coordinate by coordinate (a loop the compiler vectorises).
+  // The update itself, coordinate by coordinate; step() measures the change it made.
   virtual void update(float* params, const float* grads) = 0;
   // The buffers save_state writes, in order; each of length size().
   virtual std::span<const std::span<float>> state_buffers() = 0;
