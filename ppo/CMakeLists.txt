@@ -12,7 +12,7 @@ add_library(kerb_ppo config.cpp policy.cpp actor_critic.cpp obs_normalizer.cpp g
   rollout.cpp update.cpp faults.cpp run_log.cpp checkpoint.cpp trainer.cpp plasticity.cpp)
 target_include_directories(kerb_ppo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
-target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env kerb_util PRIVATE kerb_flags yaml-cpp fmt::fmt)
+target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env kerb_util Boost::headers PRIVATE kerb_flags yaml-cpp fmt::fmt)
 
 add_executable(ppo-train apps/ppo_train.cpp)
 target_link_libraries(ppo-train PRIVATE kerb_ppo kerb_flags CLI11::CLI11 fmt::fmt)

@@ -48,7 +48,7 @@ class ActorCritic {
   const nn::Sequential<float>& value_head() const { return *head_v_; }
   const Matf& inputs() const { return x_; }  // the batch load_obs() made
   const PolicyHead& head() const { return head_; }
-  int action_dim() const { return head_.dim(); }  // continuous dims, or the number of discrete actions
+  int action_dim() const { return head_.dim(); }  // floats per policy output row (see PolicyHead::dim)
   bool discrete() const { return head_.discrete(); }
   std::string describe() const;
 
@@ -64,7 +64,7 @@ class ActorCritic {
 
  private:
   std::vector<std::pair<std::string, const nn::Sequential<float>*>> parts() const;
-  std::size_t log_std_size() const { return discrete() ? 0 : static_cast<std::size_t>(action_dim()); }
+  std::size_t log_std_size() const { return static_cast<std::size_t>(head_.log_std_size()); }
 
   PolicyHead head_;
   bool shared_;

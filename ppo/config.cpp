@@ -52,7 +52,8 @@ const util::KeyRegistry<PpoConfig>& registry() {
       KERB_KEY_FLOAT(PpoConfig, reward_clip, "clip the (scaled) learner's reward to [-c, c] (0 off)"),
       KERB_KEY_BOOL(PpoConfig, norm_obs, "normalise float observations by a running mean and variance (saved with the model)"),
       KERB_KEY_FLOAT(PpoConfig, obs_clip, "clip normalised observations to [-c, c]"),
-      KERB_KEY_STRING(PpoConfig, distribution, "continuous policy: gaussian (clipped outside) | tanh_gaussian (squashed)"),
+      KERB_KEY_STRING(PpoConfig, distribution,
+                      "continuous policy: gaussian (clipped outside) | tanh_gaussian (squashed) | beta (on the bounds)"),
       KERB_KEY_FLOAT(PpoConfig, log_std_init, "initial log std of the Gaussian policy"),
       KERB_KEY_STRING(PpoConfig, trunk, "network trunk: nature (CNN) | mlp"),
       KERB_KEY_FLOAT(PpoConfig, cnn_width, "nature CNN channel multiplier (0.5 = half width)"),
@@ -139,8 +140,8 @@ void validate(const PpoConfig& c) {
   need(c.max_grad_norm >= 0, "max_grad_norm", "must be >= 0 (0 off)");
   need(c.target_kl >= 0, "target_kl", "must be >= 0 (0 off)");
   need(c.norm_adv_over == "minibatch" || c.norm_adv_over == "batch", "norm_adv_over", "must be minibatch or batch");
-  need(c.distribution == "gaussian" || c.distribution == "tanh_gaussian", "distribution",
-       "must be gaussian or tanh_gaussian");
+  need(c.distribution == "gaussian" || c.distribution == "tanh_gaussian" || c.distribution == "beta", "distribution",
+       "must be gaussian, tanh_gaussian or beta");
   need(c.log_std_init > -10 && c.log_std_init < 3, "log_std_init", "must be in (-10, 3)");
   need(c.trunk == "nature" || c.trunk == "mlp", "trunk", "must be nature or mlp");
   need(c.activation == "tanh" || c.activation == "relu", "activation", "must be tanh or relu");

@@ -52,7 +52,7 @@ struct PpoConfig {
   bool norm_obs = false;      // running mean/variance normalisation of float observations
   double obs_clip = 10;       // clip of normalised observations
   // policy
-  std::string distribution = "gaussian";  // gaussian | tanh_gaussian (continuous); categorical is implied by discrete
+  std::string distribution = "gaussian";  // gaussian | tanh_gaussian | beta (continuous); categorical is implied by discrete
   double log_std_init = -0.5;
   // network
   std::string trunk = "nature";  // nature | mlp

@@ -67,8 +67,8 @@ LossStats head_loss(const PolicyHead& head, const T* policy, const T* values, co
   }
   s.loss = s.policy_loss + cfg.value_coef * s.value_loss - cfg.entropy_coef * s.entropy;
   // A diagonal Gaussian's dH/d log s_j = 1 for every sample: the minibatch's bonus at once.
-  if (grads && !head.discrete())
-    for (int j = 0; j < A; ++j) dlog_std[j] -= cfg.entropy_coef * entropy_share;
+  if (grads && head.gaussian())
+    for (int j = 0; j < head.log_std_size(); ++j) dlog_std[j] -= cfg.entropy_coef * entropy_share;
   return s;
 }
 
@@ -82,7 +82,7 @@ LossStats ppo_loss(ActorCritic& model, const Minibatch& mb, const LossConfig& cf
   model.load_obs(mb.obs, B);
   model.forward(true);
   Matf dpi(B, A), dv(B, 1);
-  std::vector<double> dlog_std(model.discrete() ? 0 : A, 0.0);
+  std::vector<double> dlog_std(model.log_std().size(), 0.0);
   const double inv_b = 1.0 / std::max(B, total);
   const double share = total > B ? B * inv_b : 1.0;
   const LossStats s = head_loss<float>(model.head(), model.policy_out().data(), model.values().data(),

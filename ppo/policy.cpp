@@ -17,15 +17,37 @@ void SamplingRng::load(const std::string& text) {
   if (!s) throw std::runtime_error("the sampling state is unreadable");
 }
 
+namespace {
+
+// Gamma(shape, 1) for shape >= 1 by Marsaglia and Tsang's squeeze (ACM TOMS 26(3), 2000), on the
+// sampling streams a checkpoint saves (std::gamma_distribution would keep a state of its own).
+double gamma_sample(double shape, SamplingRng& rng) {
+  const double d = shape - 1.0 / 3.0, c = 1 / std::sqrt(9 * d);
+  for (;;) {
+    const double z = rng.normal(rng.engine);
+    const double t = 1 + c * z;
+    if (t <= 0) continue;
+    const double v = t * t * t;
+    const double u = rng.uniform(rng.engine);
+    if (u < 1 - 0.0331 * z * z * z * z || std::log(u) < 0.5 * z * z + d - d * v + d * std::log(v)) return d * v;
+  }
+}
+
+PolicyKind kind_of(const env::EnvSpec& spec, const std::string& distribution) {
+  if (spec.discrete()) return PolicyKind::kCategorical;
+  if (distribution == "gaussian") return PolicyKind::kGaussian;
+  if (distribution == "tanh_gaussian") return PolicyKind::kTanhGaussian;
+  if (distribution == "beta") return PolicyKind::kBeta;
+  throw std::invalid_argument("distribution must be gaussian, tanh_gaussian or beta, got '" + distribution + "'");
+}
+
+}  // namespace
+
 PolicyHead::PolicyHead(const env::EnvSpec& spec, const std::string& distribution)
-    : kind_(spec.discrete() ? PolicyKind::kCategorical
-            : distribution == "tanh_gaussian" ? PolicyKind::kTanhGaussian
-                                              : PolicyKind::kGaussian),
+    : kind_(kind_of(spec, distribution)),
       dim_(spec.discrete() ? spec.num_actions : spec.action_dim),
       low_(spec.action_low),
       high_(spec.action_high) {
-  if (!spec.discrete() && distribution != "gaussian" && distribution != "tanh_gaussian")
-    throw std::invalid_argument("distribution must be gaussian or tanh_gaussian, got '" + distribution + "'");
   if (dim_ < 1) throw std::invalid_argument("the env '" + spec.name + "' declares no actions");
   if (!discrete() && (low_.size() != static_cast<std::size_t>(dim_) || high_.size() != static_cast<std::size_t>(dim_)))
     throw std::invalid_argument("the env '" + spec.name + "' declares action bounds of the wrong size");
@@ -48,12 +70,29 @@ void PolicyHead::sample(const float* row, const float* log_std, SamplingRng& rng
     u[0] = static_cast<float>(k);
     return;
   }
+  if (kind_ == PolicyKind::kBeta) {
+    for (int j = 0; j < dim_; ++j) {
+      double a, b;
+      beta_params(row, j, a, b);
+      const double ga = gamma_sample(a, rng), gb = gamma_sample(b, rng);
+      u[j] = static_cast<float>(std::clamp(ga / (ga + gb), kBetaEdge, 1 - kBetaEdge));
+    }
+    return;
+  }
   for (int j = 0; j < dim_; ++j) u[j] = row[j] + std::exp(log_std[j]) * rng.normal(rng.engine);
 }
 
 void PolicyHead::mode(const float* row, float* u) const {
   if (discrete()) {
     u[0] = static_cast<float>(std::max_element(row, row + dim_) - row);
+    return;
+  }
+  if (kind_ == PolicyKind::kBeta) {
+    for (int j = 0; j < dim_; ++j) {
+      double a, b;
+      beta_params(row, j, a, b);
+      u[j] = static_cast<float>(a / (a + b));
+    }
     return;
   }
   std::copy(row, row + dim_, u);
@@ -65,6 +104,10 @@ void PolicyHead::env_action(const float* u, float* out) const {
     return;
   }
   for (int j = 0; j < dim_; ++j) {
+    if (kind_ == PolicyKind::kBeta) {
+      out[j] = low_[j] + std::clamp(u[j], 0.f, 1.f) * (high_[j] - low_[j]);
+      continue;
+    }
     const float a = std::clamp(kind_ == PolicyKind::kTanhGaussian ? std::tanh(u[j]) : u[j], -1.f, 1.f);
     out[j] = low_[j] + 0.5f * (a + 1.f) * (high_[j] - low_[j]);
   }

@@ -12,6 +12,14 @@
 //   The squashed entropy has no closed form; the Gaussian's is used as the bonus.
 //   Categorical over logits z: log p(k) = z_k - logsumexp(z), d/dz_i = [i = k] - p_i,
 //     H = -sum p log p, dH/dz_i = -p_i (log p_i + H).
+//   Beta (Chou et al. 2017; xtma's CarRacing PPO): per action dimension j the row holds (r_a, r_b)
+//   and a = 1 + softplus(r_a), b = 1 + softplus(r_b), so the density is unimodal and zero at the
+//   ends; x in (0, 1) is stored and the env action is low + x (high - low), no clipping.
+//     log p(x) = (a-1) log x + (b-1) log(1-x) - log B(a, b)
+//     d/da = log x - psi(a) + psi(a+b),   d/db = log(1-x) - psi(b) + psi(a+b)
+//     H = log B(a, b) - (a-1) psi(a) - (b-1) psi(b) + (a+b-2) psi(a+b)
+//     dH/da = (a+b-2) psi'(a+b) - (a-1) psi'(a),   dH/db = (a+b-2) psi'(a+b) - (b-1) psi'(b)
+//     and da/dr_a = sigmoid(r_a). The deterministic action is the mean a / (a+b).
 // The formulas take float or double inputs and compute in double; the double instances are what
 // the gradient checks run on.
 #include <algorithm>
@@ -20,6 +28,10 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <boost/math/special_functions/digamma.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/special_functions/trigamma.hpp>
 
 #include "env/core/env.h"
 
@@ -104,6 +116,63 @@ void categorical_grads(const T* z, int n, int k, double w_lp, double w_h, T* dz)
   }
 }
 
+// A stored Beta sample is kept this far inside (0, 1): float cannot hold 1 - x much closer to 1.
+inline constexpr double kBetaEdge = 1e-6;
+
+inline double softplus(double r) { return r > 20 ? r : std::log1p(std::exp(r)); }
+inline double sigmoid(double r) { return 1 / (1 + std::exp(-r)); }
+
+// (a, b) of dimension j from its two raw outputs.
+template <class T>
+void beta_params(const T* row, int j, double& a, double& b) {
+  a = 1 + softplus(double(row[2 * j]));
+  b = 1 + softplus(double(row[2 * j + 1]));
+}
+
+template <class T, class U = T>
+double beta_log_prob(const U* x, const T* row, int d) {
+  double lp = 0;
+  for (int j = 0; j < d; ++j) {
+    double a, b;
+    beta_params(row, j, a, b);
+    const double v = std::clamp(double(x[j]), kBetaEdge, 1 - kBetaEdge);
+    lp += (a - 1) * std::log(v) + (b - 1) * std::log1p(-v) - boost::math::lgamma(a) - boost::math::lgamma(b) +
+          boost::math::lgamma(a + b);
+  }
+  return lp;
+}
+
+template <class T>
+double beta_entropy(const T* row, int d) {
+  double h = 0;
+  for (int j = 0; j < d; ++j) {
+    double a, b;
+    beta_params(row, j, a, b);
+    using boost::math::digamma;
+    h += boost::math::lgamma(a) + boost::math::lgamma(b) - boost::math::lgamma(a + b) - (a - 1) * digamma(a) -
+         (b - 1) * digamma(b) + (a + b - 2) * digamma(a + b);
+  }
+  return h;
+}
+
+// Adds w_lp * d log p(x) / d row + w_h * dH / d row to drow.
+template <class T, class U = T>
+void beta_grads(const U* x, const T* row, int d, double w_lp, double w_h, T* drow) {
+  using boost::math::digamma;
+  using boost::math::trigamma;
+  for (int j = 0; j < d; ++j) {
+    double a, b;
+    beta_params(row, j, a, b);
+    const double v = std::clamp(double(x[j]), kBetaEdge, 1 - kBetaEdge);
+    const double psi_ab = digamma(a + b), tri_ab = trigamma(a + b);
+    const double dlp_a = std::log(v) - digamma(a) + psi_ab, dlp_b = std::log1p(-v) - digamma(b) + psi_ab;
+    const double dh_a = (a + b - 2) * tri_ab - (a - 1) * trigamma(a);
+    const double dh_b = (a + b - 2) * tri_ab - (b - 1) * trigamma(b);
+    drow[2 * j] += static_cast<T>((w_lp * dlp_a + w_h * dh_a) * sigmoid(double(row[2 * j])));
+    drow[2 * j + 1] += static_cast<T>((w_lp * dlp_b + w_h * dh_b) * sigmoid(double(row[2 * j + 1])));
+  }
+}
+
 // The random streams of action sampling (and of the learner's minibatch shuffles, which share
 // the engine). Its text form is part of a checkpoint, so a resumed run draws the same numbers.
 struct SamplingRng {
@@ -116,20 +185,24 @@ struct SamplingRng {
   void load(const std::string& text);
 };
 
-enum class PolicyKind { kCategorical, kGaussian, kTanhGaussian };
+enum class PolicyKind { kCategorical, kGaussian, kTanhGaussian, kBeta };
 
-// One head over one row of the network's policy output (logits, or the Gaussian's means) and,
-// for the Gaussians, the state-independent log std. A stored action u is what the loss re-scores:
-// the index for categorical, the unsquashed sample for the Gaussians.
+// One head over one row of the network's policy output (logits, the Gaussian's means, or the
+// Beta's raw (a, b) pairs) and, for the Gaussians, the state-independent log std. A stored action
+// u is what the loss re-scores: the index for categorical, the unsquashed sample for the
+// Gaussians, the sample in (0, 1) for the Beta.
 class PolicyHead {
  public:
-  // distribution: "gaussian" or "tanh_gaussian" for a continuous env; ignored for a discrete one.
+  // distribution: "gaussian", "tanh_gaussian" or "beta" for a continuous env; ignored for a
+  // discrete one.
   PolicyHead(const env::EnvSpec& spec, const std::string& distribution);
 
   PolicyKind kind() const { return kind_; }
   bool discrete() const { return kind_ == PolicyKind::kCategorical; }
-  int dim() const { return dim_; }                       // floats per output row
-  int action_width() const { return discrete() ? 1 : dim_; }  // floats per stored action
+  bool gaussian() const { return kind_ == PolicyKind::kGaussian || kind_ == PolicyKind::kTanhGaussian; }
+  int dim() const { return kind_ == PolicyKind::kBeta ? 2 * dim_ : dim_; }  // floats per output row
+  int action_width() const { return discrete() ? 1 : dim_; }               // floats per stored action
+  int log_std_size() const { return gaussian() ? dim_ : 0; }
 
   void sample(const float* row, const float* log_std, SamplingRng& rng, float* u) const;
   void mode(const float* row, float* u) const;  // argmax, or the mean
@@ -140,18 +213,21 @@ class PolicyHead {
   template <class T>
   double log_prob(const T* row, const T* log_std, const float* u) const {
     if (discrete()) return categorical_log_prob(row, dim_, static_cast<int>(u[0]));
+    if (kind_ == PolicyKind::kBeta) return beta_log_prob(u, row, dim_);
     return gaussian_log_prob(u, row, log_std, dim_);
   }
   template <class T>
   double entropy(const T* row, const T* log_std) const {
-    return discrete() ? categorical_entropy(row, dim_) : gaussian_entropy(log_std, dim_);
+    if (discrete()) return categorical_entropy(row, dim_);
+    return kind_ == PolicyKind::kBeta ? beta_entropy(row, dim_) : gaussian_entropy(log_std, dim_);
   }
-  // Adds w_lp * d log p(u) / d row to drow (and / d log std to dlog_std), and, for categorical,
-  // w_h * dH / d row. The Gaussians' dH / d log std = 1 is the same for every sample, so the loss
-  // adds it once per minibatch.
+  // Adds w_lp * d log p(u) / d row to drow (and / d log std to dlog_std), and, for categorical and
+  // Beta, w_h * dH / d row. The Gaussians' dH / d log std = 1 is the same for every sample, so the
+  // loss adds it once per minibatch.
   template <class T>
   void grads(const T* row, const T* log_std, const float* u, double w_lp, double w_h, T* drow, double* dlog_std) const {
     if (discrete()) return categorical_grads(row, dim_, static_cast<int>(u[0]), w_lp, w_h, drow);
+    if (kind_ == PolicyKind::kBeta) return beta_grads(u, row, dim_, w_lp, w_h, drow);
     gaussian_log_prob_grad(u, row, log_std, dim_, w_lp, drow, dlog_std);
   }
 

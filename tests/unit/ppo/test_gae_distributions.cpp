@@ -115,3 +115,92 @@ TEST(Distributions, CategoricalLogProbEntropyAndGradients) {
     EXPECT_NEAR(dz[i], (up - down) / (2 * e), 2e-3) << i;
   }
 }
+
+namespace {
+
+kerb::env::EnvSpec box_spec(int dims, float low, float high) {
+  kerb::env::EnvSpec s;
+  s.name = "box";
+  s.obs_shape = {1};
+  s.action_dim = dims;
+  s.action_low.assign(dims, low);
+  s.action_high.assign(dims, high);
+  return s;
+}
+
+// Beta(a, b)'s log density from std::lgamma (single-threaded here), the closed form of the header.
+double beta_density_log(double x, double a, double b) {
+  return (a - 1) * std::log(x) + (b - 1) * std::log(1 - x) - std::lgamma(a) - std::lgamma(b) + std::lgamma(a + b);
+}
+
+}  // namespace
+
+TEST(Distributions, BetaLogProbEntropyAndGradients) {
+  // Raw outputs (r_a, r_b) per dimension; a = 1 + softplus(r).
+  const double row[6] = {0.3, -1.2, 2.5, 0.4, -3.0, -0.2};
+  const double x[3] = {0.31, 0.8, 0.05};
+  double want = 0;
+  for (int j = 0; j < 3; ++j) {
+    const double a = 1 + std::log1p(std::exp(row[2 * j])), b = 1 + std::log1p(std::exp(row[2 * j + 1]));
+    want += beta_density_log(x[j], a, b);
+    // The density integrates to 1 over (0, 1), and its entropy is -integral p log p.
+    double mass = 0, h = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+      const double v = (i + 0.5) / n, lp = beta_density_log(v, a, b);
+      mass += std::exp(lp) / n;
+      h -= std::exp(lp) * lp / n;
+    }
+    EXPECT_NEAR(mass, 1.0, 1e-4) << j;
+    EXPECT_NEAR(beta_entropy(row + 2 * j, 1), h, 1e-4) << j;
+  }
+  EXPECT_NEAR(beta_log_prob(x, row, 3), want, 1e-9);
+  double drow[6] = {0, 0, 0, 0, 0, 0};
+  beta_grads(x, row, 3, 1.0, 0.5, drow);  // d(log p(x) + 0.5 H)/d row
+  for (int i = 0; i < 6; ++i) {
+    double r2[6];
+    std::copy(row, row + 6, r2);
+    const double e = 1e-5;
+    r2[i] += e;
+    const double up = beta_log_prob(x, r2, 3) + 0.5 * beta_entropy(r2, 3);
+    r2[i] -= 2 * e;
+    const double down = beta_log_prob(x, r2, 3) + 0.5 * beta_entropy(r2, 3);
+    EXPECT_NEAR(drow[i], (up - down) / (2 * e), 1e-6) << i;
+  }
+}
+
+TEST(Distributions, BetaSamplesHaveTheDistributionsMomentsAndMapOntoTheBounds) {
+  const PolicyHead head(box_spec(2, -2.f, 6.f), "beta");
+  EXPECT_EQ(head.dim(), 4);
+  EXPECT_EQ(head.action_width(), 2);
+  EXPECT_EQ(head.log_std_size(), 0);
+  const float row[4] = {1.5f, -0.5f, -2.0f, 3.0f};
+  SamplingRng rng(11);
+  const int n = 40000;
+  double sum[2] = {0, 0}, sq[2] = {0, 0};
+  float u[2];
+  for (int i = 0; i < n; ++i) {
+    head.sample(row, nullptr, rng, u);
+    for (int j = 0; j < 2; ++j) {
+      ASSERT_GT(u[j], 0.f);
+      ASSERT_LT(u[j], 1.f);
+      sum[j] += u[j], sq[j] += double(u[j]) * u[j];
+    }
+  }
+  float mean_u[2], env[2];
+  head.mode(row, mean_u);
+  for (int j = 0; j < 2; ++j) {
+    double a, b;
+    beta_params(row, j, a, b);
+    const double mean = a / (a + b), var = a * b / ((a + b) * (a + b) * (a + b + 1));
+    EXPECT_NEAR(mean_u[j], mean, 1e-6) << j;  // the deterministic action is the mean
+    const double m = sum[j] / n, v = sq[j] / n - m * m;
+    EXPECT_NEAR(m, mean, 4 * std::sqrt(var / n)) << j;
+    EXPECT_NEAR(v, var, 0.05 * var) << j;
+  }
+  const float ends[2] = {0.f, 1.f};
+  head.env_action(ends, env);
+  EXPECT_FLOAT_EQ(env[0], -2.f);
+  EXPECT_FLOAT_EQ(env[1], 6.f);
+  EXPECT_THROW(PolicyHead(box_spec(1, -1, 1), "gamma"), std::invalid_argument);
+}

@@ -101,14 +101,16 @@ kerb::test::GradCheck check_head_loss(const PolicyHead& head, bool clip_value, s
   const int B = 24, A = head.dim(), aw = head.action_width();
   std::mt19937_64 gen(seed);
   std::normal_distribution<double> nd;
-  std::vector<double> pi(static_cast<std::size_t>(B) * A), v(B), log_std(head.discrete() ? 0 : A);
+  std::vector<double> pi(static_cast<std::size_t>(B) * A), v(B), log_std(head.log_std_size());
   for (double& x : pi) x = nd(gen);
   for (double& x : v) x = nd(gen);
   for (double& x : log_std) x = -0.5 + 0.3 * nd(gen);
   std::vector<float> act(static_cast<std::size_t>(B) * aw), logp(B), adv(B), ret(B), old_v(B);
   for (int b = 0; b < B; ++b) {
     for (int j = 0; j < aw; ++j)
-      act[b * aw + j] = head.discrete() ? static_cast<float>(gen() % A) : static_cast<float>(pi[b * A + j] + 0.7 * nd(gen));
+      act[b * aw + j] = head.discrete()                     ? static_cast<float>(gen() % A)
+                        : head.kind() == PolicyKind::kBeta ? static_cast<float>(0.05 + 0.9 * (gen() % 1000) / 1000.0)
+                                                           : static_cast<float>(pi[b * A + j] + 0.7 * nd(gen));
     // Old log-probs up to +-0.5 away from the current ones: ratios from e^-0.5 to e^0.5 straddle the clip.
     logp[b] = static_cast<float>(head.log_prob(pi.data() + b * A, log_std.data(), act.data() + b * aw) + 0.5 * nd(gen));
     adv[b] = static_cast<float>(nd(gen));
@@ -134,11 +136,11 @@ kerb::test::GradCheck check_head_loss(const PolicyHead& head, bool clip_value, s
 
 TEST(PpoLoss, HeadGradientsMatchFiniteDifferencesInDouble) {
   const PolicyHead heads[] = {PolicyHead(head_spec(0, 5), "gaussian"), PolicyHead(head_spec(3, 0), "gaussian"),
-                              PolicyHead(head_spec(2, 0), "tanh_gaussian")};
+                              PolicyHead(head_spec(2, 0), "tanh_gaussian"), PolicyHead(head_spec(3, 0), "beta")};
   for (const PolicyHead& head : heads) {
     for (bool clip_value : {true, false}) {
       const kerb::test::GradCheck r = check_head_loss(head, clip_value, 7 + head.dim());
-      const int total = 24 * head.dim() + 24 + (head.discrete() ? 0 : head.dim());
+      const int total = 24 * head.dim() + 24 + head.log_std_size();
       EXPECT_LT(r.max_rel_error, 1e-5) << "head dim " << head.dim() << " clip_value " << clip_value;
       EXPECT_GT(r.checked, total * 3 / 4) << "head dim " << head.dim() << " skipped " << r.skipped;
     }

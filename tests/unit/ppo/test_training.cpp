@@ -122,6 +122,25 @@ TEST(Training, PendulumImprovesAndResumesBitForBit) {
   fs::remove_all(root);
 }
 
+// The Beta policy through the whole loop: it learns Pendulum as the Gaussian does, and its samples
+// (two Gamma draws per dimension on the checkpointed streams) resume bit for bit.
+TEST(Training, BetaPolicyLearnsAndResumesBitForBit) {
+  const fs::path root = fs::temp_directory_path() / "kerb_training_beta_test";
+  fs::remove_all(root);
+  const fs::path a = root / "straight", b = root / "paused";
+  PpoConfig c = quick();
+  c.distribution = "beta";
+  ASSERT_EQ(Trainer(c, a.string(), {"test"}).run(false), 0);
+  const auto means = eval_means(a);
+  ASSERT_EQ(means.size(), 3u);
+  EXPECT_GT(means.back(), -900.0) << "eval curve: " << means[0] << ", " << means[1] << ", " << means[2];
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(false, 30000), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(true), 0);
+  EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
+  EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));
+  fs::remove_all(root);
+}
+
 // The same on a MuJoCo task with the cleanrl recipe (observation normalisation included): the
 // recipe learns Hopper in 40K steps (three seeds scored 291-338 without normalisation here; a
 // random policy scores ~20), a resumed run rebuilds physics and normaliser from the checkpoint
