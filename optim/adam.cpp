@@ -106,13 +106,15 @@ void Adam::update(float* p, const float* g) {
   const bool coupled = wd != 0 && !cfg_.decoupled_weight_decay;
   const float decay = cfg_.decoupled_weight_decay ? static_cast<float>(1 - lr_ * cfg_.weight_decay) : 1.f;
   const AdamCoefficients k{b1, b2, one_b1, one_b2, ss, inv_bc2, eps, wd, decay};
-  float* const vmax = cfg_.amsgrad ? vmax_.data() : nullptr;
+  float* const m = m_.data();
+  float* const v = v_.data();
+  float* const vmax = vmax_.data();  // empty, and unread, without amsgrad
   if (coupled) {
-    if (cfg_.amsgrad) adam_coordinates<true, true>(n_, p, g, m_.data(), v_.data(), vmax, k);
-    else adam_coordinates<true, false>(n_, p, g, m_.data(), v_.data(), vmax, k);
+    if (cfg_.amsgrad) adam_coordinates<true, true>(n_, p, g, m, v, vmax, k);
+    else adam_coordinates<true, false>(n_, p, g, m, v, vmax, k);
   } else {
-    if (cfg_.amsgrad) adam_coordinates<false, true>(n_, p, g, m_.data(), v_.data(), vmax, k);
-    else adam_coordinates<false, false>(n_, p, g, m_.data(), v_.data(), vmax, k);
+    if (cfg_.amsgrad) adam_coordinates<false, true>(n_, p, g, m, v, vmax, k);
+    else adam_coordinates<false, false>(n_, p, g, m, v, vmax, k);
   }
 }
 

@@ -16,15 +16,21 @@ namespace {
 
 const std::string kMagic = "KERBOPT1";
 constexpr std::uint32_t kVersion = 1;
+// Reductions over kLanes interleaved partial results, which the compiler keeps in one vector
+// register each: a single running double sum is a chain of dependent adds, and it was most of
+// Adam's time. f(i, lane) folds coordinate i into its lane; the remainder goes to lane 0.
 constexpr int kLanes = 8;
-
-// sum of x_i^2 in double, over kLanes partial sums (see measure_step).
-double sum_of_squares(const float* x, std::size_t n) {
-  double s[kLanes] = {};
+template <class F>
+void over_lanes(std::size_t n, F&& f) {
   const std::size_t whole = n - n % kLanes;
   for (std::size_t i = 0; i < whole; i += kLanes)
-    for (int l = 0; l < kLanes; ++l) s[l] += double(x[i + l]) * x[i + l];
-  for (std::size_t i = whole; i < n; ++i) s[0] += double(x[i]) * x[i];
+    for (int l = 0; l < kLanes; ++l) f(i + l, l);
+  for (std::size_t i = whole; i < n; ++i) f(i, 0);
+}
+
+double sum_of_squares(const float* x, std::size_t n) {
+  double s[kLanes] = {};
+  over_lanes(n, [&](std::size_t i, int l) { s[l] += double(x[i]) * x[i]; });
   for (int l = 1; l < kLanes; ++l) s[0] += s[l];
   return s[0];
 }
@@ -51,20 +57,14 @@ StepDiagnostics Optimizer::step(std::span<float> params, std::span<const float> 
   return d;
 }
 
-// Over kLanes interleaved partial results, which the compiler keeps in one vector register each:
-// a single running double sum is a chain of dependent adds, and it was most of Adam's time.
 void Optimizer::measure_step(const float* params, StepDiagnostics& d) const {
   double sq[kLanes] = {}, max[kLanes] = {}, over[kLanes] = {};
-  const std::size_t whole = n_ - n_ % kLanes;
-  const auto add = [&](std::size_t i, int lane) {
+  over_lanes(n_, [&](std::size_t i, int lane) {
     const double a = std::fabs(double(params[i]) - double(before_[i]));
     sq[lane] += a * a;
     max[lane] = a > max[lane] ? a : max[lane];
     over[lane] += a > lr_ ? 1.0 : 0.0;
-  };
-  for (std::size_t i = 0; i < whole; i += kLanes)
-    for (int l = 0; l < kLanes; ++l) add(i + l, l);
-  for (std::size_t i = whole; i < n_; ++i) add(i, 0);
+  });
   for (int l = 1; l < kLanes; ++l) sq[0] += sq[l], max[0] = std::max(max[0], max[l]), over[0] += over[l];
   d.update_norm = std::sqrt(sq[0]);
   d.max_step_over_lr = max[0] / lr_;
