@@ -7,6 +7,7 @@
 
 #include "ppo/policy.h"
 #include "ppo/gae.h"
+#include "action_spec.h"
 
 using namespace kerb::ppo;
 
@@ -118,16 +119,6 @@ TEST(Distributions, CategoricalLogProbEntropyAndGradients) {
 
 namespace {
 
-kerb::env::EnvSpec box_spec(int dims, float low, float high) {
-  kerb::env::EnvSpec s;
-  s.name = "box";
-  s.obs_shape = {1};
-  s.action_dim = dims;
-  s.action_low.assign(dims, low);
-  s.action_high.assign(dims, high);
-  return s;
-}
-
 // Beta(a, b)'s log density from std::lgamma (single-threaded here), the closed form of the header.
 double beta_density_log(double x, double a, double b) {
   return (a - 1) * std::log(x) + (b - 1) * std::log(1 - x) - std::lgamma(a) - std::lgamma(b) + std::lgamma(a + b);
@@ -170,7 +161,7 @@ TEST(Distributions, BetaLogProbEntropyAndGradients) {
 }
 
 TEST(Distributions, BetaSamplesHaveTheDistributionsMomentsAndMapOntoTheBounds) {
-  const PolicyHead head(box_spec(2, -2.f, 6.f), "beta");
+  const PolicyHead head(kerb::test::action_spec(2, 0, -2.f, 6.f), "beta");
   EXPECT_EQ(head.dim(), 4);
   EXPECT_EQ(head.action_width(), 2);
   EXPECT_EQ(head.log_std_size(), 0);
@@ -202,5 +193,5 @@ TEST(Distributions, BetaSamplesHaveTheDistributionsMomentsAndMapOntoTheBounds) {
   head.env_action(ends, env);
   EXPECT_FLOAT_EQ(env[0], -2.f);
   EXPECT_FLOAT_EQ(env[1], 6.f);
-  EXPECT_THROW(PolicyHead(box_spec(1, -1, 1), "gamma"), std::invalid_argument);
+  EXPECT_THROW(PolicyHead(kerb::test::action_spec(1, 0), "gamma"), std::invalid_argument);
 }

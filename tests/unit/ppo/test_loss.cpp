@@ -11,6 +11,7 @@
 #include "ppo/actor_critic.h"
 #include "ppo/loss.h"
 #include "../nn/gradient_check.h"
+#include "action_spec.h"
 
 using namespace kerb::ppo;
 
@@ -83,17 +84,6 @@ TEST(PpoLoss, GradientIsZeroWhereTheClipIsActive) {
 
 namespace {
 
-kerb::env::EnvSpec head_spec(int continuous_dims, int discrete_actions) {
-  kerb::env::EnvSpec s;
-  s.name = "test";
-  s.obs_shape = {1};
-  s.action_dim = continuous_dims;
-  s.num_actions = discrete_actions;
-  s.action_low.assign(continuous_dims, -1.f);
-  s.action_high.assign(continuous_dims, 1.f);
-  return s;
-}
-
 // The derivatives of head_loss<double> in the policy rows, the values and the log std against
 // central differences, on a minibatch where some ratios sit outside the clip range, some values
 // outside the value clip, and the entropy bonus is on.
@@ -135,8 +125,8 @@ kerb::test::GradCheck check_head_loss(const PolicyHead& head, bool clip_value, s
 }  // namespace
 
 TEST(PpoLoss, HeadGradientsMatchFiniteDifferencesInDouble) {
-  const PolicyHead heads[] = {PolicyHead(head_spec(0, 5), "gaussian"), PolicyHead(head_spec(3, 0), "gaussian"),
-                              PolicyHead(head_spec(2, 0), "tanh_gaussian"), PolicyHead(head_spec(3, 0), "beta")};
+  const PolicyHead heads[] = {PolicyHead(kerb::test::action_spec(0, 5), "gaussian"), PolicyHead(kerb::test::action_spec(3, 0), "gaussian"),
+                              PolicyHead(kerb::test::action_spec(2, 0), "tanh_gaussian"), PolicyHead(kerb::test::action_spec(3, 0), "beta")};
   for (const PolicyHead& head : heads) {
     for (bool clip_value : {true, false}) {
       const kerb::test::GradCheck r = check_head_loss(head, clip_value, 7 + head.dim());
