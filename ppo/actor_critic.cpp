@@ -34,7 +34,7 @@ std::unique_ptr<nn::Sequential<float>> make_head(nn::Shape in, int out) {
 }  // namespace
 
 ActorCritic::ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg)
-    : head_(spec, cfg.distribution),
+    : head_(spec, cfg.distribution, cfg.beta_action),
       shared_(cfg.shared_trunk),
       pixels_(spec.obs_type == env::ObsType::kU8),
       obs_size_(spec.obs_size()) {

@@ -54,6 +54,8 @@ const util::KeyRegistry<PpoConfig>& registry() {
       KERB_KEY_FLOAT(PpoConfig, obs_clip, "clip normalised observations to [-c, c]"),
       KERB_KEY_STRING(PpoConfig, distribution,
                       "continuous policy: gaussian (clipped outside) | tanh_gaussian (squashed) | beta (on the bounds)"),
+      KERB_KEY_STRING(PpoConfig, beta_action,
+                      "a Beta policy's deterministic action (evaluation): mean a/(a+b) | mode (a-1)/(a+b-2), which reaches the bounds"),
       KERB_KEY_FLOAT(PpoConfig, log_std_init, "initial log std of the Gaussian policy"),
       KERB_KEY_STRING(PpoConfig, trunk, "network trunk: nature (CNN) | mlp"),
       KERB_KEY_FLOAT(PpoConfig, cnn_width, "nature CNN channel multiplier (0.5 = half width)"),
@@ -142,6 +144,7 @@ void validate(const PpoConfig& c) {
   need(c.norm_adv_over == "minibatch" || c.norm_adv_over == "batch", "norm_adv_over", "must be minibatch or batch");
   need(c.distribution == "gaussian" || c.distribution == "tanh_gaussian" || c.distribution == "beta", "distribution",
        "must be gaussian, tanh_gaussian or beta");
+  need(c.beta_action == "mean" || c.beta_action == "mode", "beta_action", "must be mean or mode");
   need(c.log_std_init > -10 && c.log_std_init < 3, "log_std_init", "must be in (-10, 3)");
   need(c.trunk == "nature" || c.trunk == "mlp", "trunk", "must be nature or mlp");
   need(c.activation == "tanh" || c.activation == "relu", "activation", "must be tanh or relu");

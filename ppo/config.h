@@ -53,6 +53,7 @@ struct PpoConfig {
   double obs_clip = 10;       // clip of normalised observations
   // policy
   std::string distribution = "gaussian";  // gaussian | tanh_gaussian | beta (continuous); categorical is implied by discrete
+  std::string beta_action = "mean";       // a Beta policy's deterministic action: mean | mode
   double log_std_init = -0.5;
   // network
   std::string trunk = "nature";  // nature | mlp

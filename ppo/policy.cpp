@@ -43,11 +43,14 @@ PolicyKind kind_of(const env::EnvSpec& spec, const std::string& distribution) {
 
 }  // namespace
 
-PolicyHead::PolicyHead(const env::EnvSpec& spec, const std::string& distribution)
+PolicyHead::PolicyHead(const env::EnvSpec& spec, const std::string& distribution, const std::string& beta_action)
     : kind_(kind_of(spec, distribution)),
+      beta_mode_(beta_action == "mode"),
       dim_(spec.discrete() ? spec.num_actions : spec.action_dim),
       low_(spec.action_low),
       high_(spec.action_high) {
+  if (beta_action != "mean" && beta_action != "mode")
+    throw std::invalid_argument("beta_action must be mean or mode, got '" + beta_action + "'");
   if (dim_ < 1) throw std::invalid_argument("the env '" + spec.name + "' declares no actions");
   if (!discrete() && (low_.size() != static_cast<std::size_t>(dim_) || high_.size() != static_cast<std::size_t>(dim_)))
     throw std::invalid_argument("the env '" + spec.name + "' declares action bounds of the wrong size");
@@ -91,7 +94,9 @@ void PolicyHead::mode(const float* row, float* u) const {
     for (int j = 0; j < dim_; ++j) {
       double a, b;
       beta_params(row, j, a, b);
-      u[j] = static_cast<float>(a / (a + b));
+      // a, b > 1, so a + b - 2 > 0 except where both softplus terms underflow (a uniform Beta).
+      const double s = a + b - 2;
+      u[j] = static_cast<float>(!beta_mode_ ? a / (a + b) : s > 0 ? (a - 1) / s : 0.5);
     }
     return;
   }

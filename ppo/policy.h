@@ -19,7 +19,8 @@
 //     d/da = log x - psi(a) + psi(a+b),   d/db = log(1-x) - psi(b) + psi(a+b)
 //     H = log B(a, b) - (a-1) psi(a) - (b-1) psi(b) + (a+b-2) psi(a+b)
 //     dH/da = (a+b-2) psi'(a+b) - (a-1) psi'(a),   dH/db = (a+b-2) psi'(a+b) - (b-1) psi'(b)
-//     and da/dr_a = sigmoid(r_a). The deterministic action is the mean a / (a+b).
+//     and da/dr_a = sigmoid(r_a). The deterministic action is the mean a / (a+b), which lies strictly
+//   inside (0, 1) for a, b > 1 (a car never gives full throttle), or the mode (a-1) / (a+b-2).
 // The formulas take float or double inputs and compute in double; the double instances are what
 // the gradient checks run on.
 #include <algorithm>
@@ -194,8 +195,8 @@ enum class PolicyKind { kCategorical, kGaussian, kTanhGaussian, kBeta };
 class PolicyHead {
  public:
   // distribution: "gaussian", "tanh_gaussian" or "beta" for a continuous env; ignored for a
-  // discrete one.
-  PolicyHead(const env::EnvSpec& spec, const std::string& distribution);
+  // discrete one. beta_action: what mode() gives for a Beta, "mean" or "mode".
+  PolicyHead(const env::EnvSpec& spec, const std::string& distribution, const std::string& beta_action = "mean");
 
   PolicyKind kind() const { return kind_; }
   bool discrete() const { return kind_ == PolicyKind::kCategorical; }
@@ -205,7 +206,7 @@ class PolicyHead {
   int log_std_size() const { return gaussian() ? dim_ : 0; }
 
   void sample(const float* row, const float* log_std, SamplingRng& rng, float* u) const;
-  void mode(const float* row, float* u) const;  // argmax, or the mean
+  void mode(const float* row, float* u) const;  // the deterministic action: argmax, the mean, or the Beta's mode
   // The env's action for a stored u: the index, or the squashed (clipped or tanh) u scaled from
   // [-1, 1] to the env's bounds. out holds action_width() floats.
   void env_action(const float* u, float* out) const;
@@ -233,6 +234,7 @@ class PolicyHead {
 
  private:
   PolicyKind kind_;
+  bool beta_mode_;
   int dim_;
   std::vector<float> low_, high_;
 };

@@ -1,5 +1,6 @@
 // ppo-eval: the deterministic policy of a run on held-out tracks, true reward, as JSON.
 //   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--out eval.json]
+//            [--stochastic [--sample-seed S]] [--beta-action mean|mode]
 #include <fstream>
 #include <iostream>
 
@@ -13,6 +14,15 @@
 #include "util/subnormals.h"
 
 using namespace kerb::ppo;
+
+namespace {
+
+std::string policy_label(const PpoConfig& cfg, bool stochastic) {
+  if (stochastic) return "stochastic";
+  return cfg.continuous && cfg.distribution == "beta" ? "deterministic (" + cfg.beta_action + ")" : "deterministic";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
@@ -29,12 +39,16 @@ int main(int argc, char** argv) {
   std::uint64_t sample_seed = 0;
   app.add_flag("--stochastic", stochastic, "run the sampling policy instead of the deterministic one");
   app.add_option("--sample-seed", sample_seed, "seed of the action noise with --stochastic");
+  std::string beta_action;
+  app.add_option("--beta-action", beta_action, "a Beta policy's deterministic action, instead of the run's beta_action")
+      ->check(CLI::IsMember({"mean", "mode"}));
   CLI11_PARSE(app, argc, argv);
   try {
-    const PpoConfig cfg = load_run_config(dir);
+    PpoConfig cfg = load_run_config(dir);
+    if (!beta_action.empty()) cfg.beta_action = beta_action;
     const Policy policy = load_policy(dir, cfg);
     const EvalResult r = evaluate(*policy.model, cfg, episodes, seed, video, stochastic, sample_seed, policy.norm.get());
-    const std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, stochastic ? "stochastic" : "deterministic");
+    const std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, policy_label(cfg, stochastic));
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << fmt::format("ppo-eval: {:.2f} +- {:.2f} over {} episodes", r.mean(), r.std(), r.returns.size());

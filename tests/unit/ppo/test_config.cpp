@@ -130,4 +130,7 @@ TEST(Config, RecipesAreFilesOfKnownKeys) {
   PpoConfig pixels = defaults_for("carracing");
   set_key(pixels, "norm_obs", "true");
   EXPECT_THROW(validate(pixels), std::invalid_argument);
+  PpoConfig peak = defaults_for("carracing");
+  set_key(peak, "beta_action", "median");
+  EXPECT_NE(error_of([&] { validate(peak); }).find("beta_action"), std::string::npos);
 }

@@ -195,3 +195,23 @@ TEST(Distributions, BetaSamplesHaveTheDistributionsMomentsAndMapOntoTheBounds) {
   EXPECT_FLOAT_EQ(env[1], 6.f);
   EXPECT_THROW(PolicyHead(kerb::test::action_spec(1, 0), "gamma"), std::invalid_argument);
 }
+
+// With beta_action "mode" the deterministic action is (a-1)/(a+b-2): inside the box like the mean
+// for a, b > 1, but at its bound where b is 1 (which the mean never reaches).
+TEST(Distributions, BetaModeIsTheDensitysPeakAndReachesTheBounds) {
+  const PolicyHead mean_head(kerb::test::action_spec(2, 0, -1.f, 1.f), "beta");
+  const PolicyHead mode_head(kerb::test::action_spec(2, 0, -1.f, 1.f), "beta", "mode");
+  // dimension 0: a = 3, b = 2; dimension 1: a = 1 + softplus(40), b = 1 + softplus(-40) ~ 1
+  const float row[4] = {static_cast<float>(std::log(std::exp(2.0) - 1)), static_cast<float>(std::log(std::exp(1.0) - 1)),
+                        40.f, -40.f};
+  float mean_u[2], mode_u[2], env[2];
+  mean_head.mode(row, mean_u);
+  mode_head.mode(row, mode_u);
+  EXPECT_NEAR(mean_u[0], 3.0 / 5.0, 1e-6);
+  EXPECT_NEAR(mode_u[0], 2.0 / 3.0, 1e-6);
+  EXPECT_LT(mean_u[1], 0.98f);
+  EXPECT_GT(mode_u[1], 1.f - 1e-6f);
+  mode_head.env_action(mode_u, env);
+  EXPECT_NEAR(env[1], 1.f, 1e-5);
+  EXPECT_THROW(PolicyHead(kerb::test::action_spec(1, 0), "beta", "median"), std::invalid_argument);
+}
