@@ -83,6 +83,7 @@ void ActorCritic::forward(bool training) {
   for (nn::Sequential<float>* s : {trunk_pi_.get(), trunk_v_.get(), head_pi_.get(), head_v_.get()})
     if (s) s->set_training(training);
   const Matf& f = trunk_pi_->forward(x_);
+  features_ = &f;
   pi_out_ = &head_pi_->forward(f);
   v_out_ = &head_v_->forward(shared_ ? f : trunk_v_->forward(x_));
 }

@@ -31,6 +31,8 @@ class ActorCritic {
   void forward(bool training);
   const Matf& policy_out() const { return *pi_out_; }
   const Matf& values() const { return *v_out_; }  // batch x 1
+  // The policy trunk's output (batch x features), valid until the next forward.
+  const Matf& policy_features() const { return *features_; }
   // Backward from dL/d(policy output) and dL/d(value); dL/d(log_std) is added by the caller.
   void backward(const Matf& dpi, const Matf& dv);
   void zero_grad();
@@ -76,6 +78,7 @@ class ActorCritic {
   Matf x_, dfeat_;
   const Matf* pi_out_ = nullptr;
   const Matf* v_out_ = nullptr;
+  const Matf* features_ = nullptr;
 };
 
 }  // namespace kerb::ppo

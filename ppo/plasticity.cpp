@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 
 #include "util/eigen.h"
 
 namespace kerb::ppo {
 
-std::vector<double> singular_values(const nn::Mat<float>& features) {
+std::vector<double> singular_values(ConstMatRef features) {
   const Eigen::MatrixXd f = features.cast<double>();
   // The Gram matrix of the narrower side: its eigenvalues are the squared singular values.
   const Eigen::MatrixXd gram = f.cols() <= f.rows() ? Eigen::MatrixXd(f.transpose() * f) : Eigen::MatrixXd(f * f.transpose());
@@ -36,7 +37,7 @@ RankSummary rank_summary(const std::vector<double>& sv, double proportion) {
   return r;
 }
 
-UnitActivity unit_activity(const nn::Mat<float>& a, const std::string& kind, double max_active) {
+UnitActivity unit_activity(ConstMatRef a, const std::string& kind, double max_active) {
   UnitActivity u;
   u.units = a.cols();
   if (a.rows() == 0) return u;
@@ -66,31 +67,61 @@ std::vector<double> mean_abs_weights(const nn::Sequential<float>& net) {
   return out;
 }
 
-PlasticityStats measure_plasticity(nn::Sequential<float>& trunk, const nn::Sequential<float>& head,
-                                   const nn::Mat<float>& inputs) {
+namespace {
+
+// The layers whose outputs are units: the activations after a fully connected layer (a conv
+// layer's are feature maps).
+std::vector<std::size_t> unit_layers(const nn::Sequential<float>& trunk) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 1; i < trunk.num_layers(); ++i)
+    if (trunk.layer(i).num_params() == 0 && trunk.layer(i - 1).name().rfind("linear", 0) == 0) out.push_back(i);
+  return out;
+}
+
+// The measures from each unit layer's outputs (in layer order; the last is the features).
+PlasticityStats summarize(const nn::Sequential<float>& trunk, const nn::Sequential<float>& head,
+                          const std::vector<std::size_t>& layers, const std::vector<ConstMatRef>& outputs) {
   PlasticityStats st;
-  const bool was_training = trunk.training();
-  trunk.set_training(true);
-  trunk.forward(inputs);
   long units = 0, dead = 0;
-  const nn::Mat<float>* last = nullptr;
-  for (std::size_t i = 0; i < trunk.num_layers(); ++i) {
-    const auto& l = trunk.layer(i);
-    // Units are the activations after a fully connected layer (a conv layer's are feature maps).
-    if (l.num_params() > 0 || i == 0 || trunk.layer(i - 1).name().rfind("linear", 0) != 0) continue;
-    const UnitActivity u = unit_activity(trunk.output(i), l.name());
+  for (std::size_t j = 0; j < layers.size(); ++j) {
+    const UnitActivity u = unit_activity(outputs[j], trunk.layer(layers[j]).name());
     units += u.units, dead += u.dead;
-    last = &trunk.output(i);
   }
-  trunk.set_training(was_training);
   st.dead_frac = units > 0 ? static_cast<double>(dead) / static_cast<double>(units) : 0.0;
-  if (last) {
-    const RankSummary r = rank_summary(singular_values(*last));
+  if (!outputs.empty()) {
+    const RankSummary r = rank_summary(singular_values(outputs.back()));
     st.approx_rank = r.approx_rank, st.effective_rank = r.effective_rank;
   }
   st.mean_abs_w = mean_abs_weights(trunk);
   for (double w : mean_abs_weights(head)) st.mean_abs_w.push_back(w);
   return st;
+}
+
+}  // namespace
+
+PlasticityStats measure_plasticity(nn::Sequential<float>& trunk, const nn::Sequential<float>& head,
+                                   const nn::Mat<float>& inputs) {
+  const bool was_training = trunk.training();
+  trunk.set_training(true);
+  trunk.forward(inputs);
+  const std::vector<std::size_t> layers = unit_layers(trunk);
+  std::vector<ConstMatRef> outputs;
+  for (std::size_t i : layers) outputs.emplace_back(trunk.output(i));
+  PlasticityStats st = summarize(trunk, head, layers, outputs);
+  trunk.set_training(was_training);
+  return st;
+}
+
+bool units_only_in_output(const nn::Sequential<float>& trunk) {
+  const std::vector<std::size_t> layers = unit_layers(trunk);
+  return layers.size() == 1 && layers[0] + 1 == trunk.num_layers();
+}
+
+PlasticityStats measure_plasticity_of_output(const nn::Sequential<float>& trunk, const nn::Sequential<float>& head,
+                                             ConstMatRef output) {
+  if (!units_only_in_output(trunk))
+    throw std::logic_error("measure_plasticity_of_output: the trunk has hidden units before its output");
+  return summarize(trunk, head, unit_layers(trunk), {output});
 }
 
 }  // namespace kerb::ppo

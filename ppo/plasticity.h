@@ -23,8 +23,10 @@ struct RankSummary {
   double approx_rank = 0, effective_rank = 0;
 };
 
+using ConstMatRef = Eigen::Ref<const nn::Mat<float>>;
+
 // Singular values of `features` (rows: inputs), largest first.
-std::vector<double> singular_values(const nn::Mat<float>& features);
+std::vector<double> singular_values(ConstMatRef features);
 RankSummary rank_summary(const std::vector<double>& singular_values, double proportion = 0.99);
 
 // The fraction of units active on at most `max_active` of the rows of `activations`, the outputs
@@ -32,7 +34,7 @@ RankSummary rank_summary(const std::vector<double>& singular_values, double prop
 struct UnitActivity {
   long units = 0, dead = 0;
 };
-UnitActivity unit_activity(const nn::Mat<float>& activations, const std::string& kind, double max_active = 0.01);
+UnitActivity unit_activity(ConstMatRef activations, const std::string& kind, double max_active = 0.01);
 
 std::vector<double> mean_abs_weights(const nn::Sequential<float>& net);
 
@@ -45,5 +47,13 @@ struct PlasticityStats {
 // measures its hidden units; `head` adds its weights to mean_abs_w.
 PlasticityStats measure_plasticity(nn::Sequential<float>& trunk, const nn::Sequential<float>& head,
                                    const nn::Mat<float>& inputs);
+
+// Whether the trunk's only hidden units are its output (a pixel trunk: conv maps, then one fully
+// connected layer and its activation). Then the trunk's output on the inputs, as the policy
+// computed it while acting, is all the measures need, and no second forward pass is run.
+bool units_only_in_output(const nn::Sequential<float>& trunk);
+// measure_plasticity's figures from `output`, the trunk's output on the inputs (units_only_in_output).
+PlasticityStats measure_plasticity_of_output(const nn::Sequential<float>& trunk, const nn::Sequential<float>& head,
+                                             ConstMatRef output);
 
 }  // namespace kerb::ppo

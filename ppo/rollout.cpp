@@ -87,6 +87,7 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
     // The sampling policy on this step's observations: u, log p(u) and V for each env.
     model.load_obs(obs_t, N_);
     model.forward(false);
+    if (out.features.rows() > 0) out.features.middleRows(static_cast<Eigen::Index>(k0), N_) = model.policy_features();
     for (int i = 0; i < N_; ++i) {
       const float* row = model.policy_out().row(i).data();
       float* u = out.actions.data() + (k0 + i) * aw;

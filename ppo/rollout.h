@@ -27,6 +27,9 @@ struct Rollout {
   std::vector<float> logp, values, rewards, final_values;  // T*N each
   std::vector<unsigned char> terminated, truncated;   // truncated: a time limit, not a terminal state
   std::vector<float> last_values;                      // N
+  // Optional (sized by the caller, T*N x the trunk's output width): the policy trunk's output on
+  // each row as the sampling policy computed it, for diagnostics that would otherwise rerun it.
+  nn::Mat<float> features;
 
   Rollout(int steps, int envs, std::size_t obs_bytes, int action_width);
   int size() const { return T * N; }

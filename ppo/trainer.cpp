@@ -87,6 +87,8 @@ struct Trainer::Impl {
     num_updates = (cfg.total_steps + batch - 1) / batch;
     sched = {optim::parse_schedule(cfg.lr_schedule), cfg.lr, num_updates};
     rollout = std::make_unique<Rollout>(cfg.rollout_steps, cfg.num_envs, spec.obs_bytes(), model->head().action_width());
+    if (units_only_in_output(model->policy_trunk()))
+      rollout->features.resize(rollout->size(), model->policy_trunk().output_shape().size());
     hooks = fault_hooks(cfg.fault);
     rng = SamplingRng(cfg.seed * 1000003 + 17);
     log = std::make_unique<RunLog>(dir, cfg,
@@ -108,9 +110,12 @@ struct Trainer::Impl {
   }
 
   // The policy's hidden units on the last (up to) 1000 observations of the rollout just collected,
-  // which the unchanged policy acted on: Dohare's window of recent inputs.
+  // which the unchanged policy acted on: Dohare's window of recent inputs. A pixel trunk's units
+  // are its output, which the rollout kept from acting (a second pass was ~11% of an iteration).
   PlasticityStats measure_policy() {
     const int rows = std::min(rollout->size(), 1000);
+    if (rollout->features.rows() > 0)
+      return measure_plasticity_of_output(model->policy_trunk(), model->policy_head(), rollout->features.bottomRows(rows));
     model->load_obs(rollout->obs_row(rollout->size() - rows), rows);
     return measure_plasticity(model->policy_trunk(), model->policy_head(), model->inputs());
   }

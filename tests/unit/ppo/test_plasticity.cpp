@@ -81,3 +81,32 @@ TEST(Plasticity, MeasuresANetworkWithDeadUnits) {
   EXPECT_EQ(s.mean_abs_w[0], 0);
   EXPECT_EQ(s.mean_abs_w[1], 0.5);
 }
+
+// A pixel trunk's units are its output: measuring from the output the policy computed while
+// acting (in inference mode, batch by batch) gives the figures of a second forward pass.
+TEST(Plasticity, APixelTrunksOutputGivesTheSameMeasures) {
+  nn::Sequential<float> trunk(nn::Shape{2, 9, 9});
+  trunk.conv2d(3, 3, 2).activation("relu").linear(6).activation("relu");
+  trunk.finalize();
+  trunk.init(nn::InitKind::kTorchDefault, 1.0, 1.0, 5);
+  trunk.params()[trunk.param_offset(2) + trunk.layer(2).num_weights()] = -100.f;  // unit 0 never fires
+  nn::Sequential<float> head(nn::Shape{6, 1, 1});
+  head.linear(2);
+  head.finalize();
+  ASSERT_TRUE(kp::units_only_in_output(trunk));
+  const nn::Mat<float> x = nn::Mat<float>::Random(40, 2 * 9 * 9);
+  nn::Mat<float> acted(40, 6);
+  trunk.set_training(false);
+  for (int r = 0; r < 40; r += 8) acted.middleRows(r, 8) = trunk.forward(x.middleRows(r, 8));
+  const kp::PlasticityStats a = kp::measure_plasticity(trunk, head, x);
+  const kp::PlasticityStats b = kp::measure_plasticity_of_output(trunk, head, acted);
+  EXPECT_GE(a.dead_frac, 1.0 / 6);
+  EXPECT_EQ(a.dead_frac, b.dead_frac);
+  EXPECT_EQ(a.approx_rank, b.approx_rank);
+  EXPECT_NEAR(a.effective_rank, b.effective_rank, 1e-6);
+  EXPECT_EQ(a.mean_abs_w, b.mean_abs_w);
+
+  nn::Sequential<float> mlp = nn::mlp<float>(4, {5, 5}, 3, "tanh");
+  EXPECT_FALSE(kp::units_only_in_output(mlp));
+  EXPECT_THROW(kp::measure_plasticity_of_output(mlp, head, nn::Mat<float>::Zero(3, 5)), std::logic_error);
+}
