@@ -44,5 +44,5 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Continuous-control RL in C++: CarRacing, 
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-  "libbox2d-dev (>= 2.4), libeigen3-dev (>= 3.4), libopencv-dev (>= 4.6), libnlopt-cxx-dev, libyaml-cpp-dev, nlohmann-json3-dev, libfmt-dev, libgif-dev, zlib1g-dev, libboost-dev (>= 1.74), libmujoco-dev (>= 2.2), libqhull-dev, libosmesa6-dev, libgomp1")
+  "libbox2d-dev (>= 2.4), libeigen3-dev (>= 3.4), libopencv-dev (>= 4.6), libnlopt-cxx-dev, libyaml-cpp-dev, nlohmann-json3-dev, libfmt-dev, libgif-dev, zlib1g-dev, libboost-dev (>= 1.74), libdnnl-dev (>= 2.6), libmujoco-dev (>= 2.2), libqhull-dev, libosmesa6-dev, libgomp1")
 include(CPack)

@@ -1,8 +1,12 @@
 # kerb_nn: layers and networks on Eigen with hand-written backward passes.
-add_library(kerb_nn nn/layers.cpp nn/sequential.cpp nn/weights.cpp)
+add_library(kerb_nn nn/layers.cpp nn/conv_onednn.cpp nn/sequential.cpp nn/weights.cpp)
 target_include_directories(kerb_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_nn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX kerb_util PRIVATE kerb_flags)
+if(KERB_ONEDNN)
+  target_link_libraries(kerb_nn PRIVATE DNNL::dnnl)
+  target_compile_definitions(kerb_nn PRIVATE KERB_HAVE_ONEDNN)
+endif()
 
 add_executable(nn-bench nn/tools/nn_bench.cpp)
 target_link_libraries(nn-bench PRIVATE kerb_nn kerb_optim kerb_flags CLI11::CLI11 fmt::fmt)

@@ -7,6 +7,8 @@ packages=(
   libbox2d-dev libeigen3-dev libopencv-dev libnlopt-cxx-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgif-dev zlib1g-dev libboost-dev
+  # oneDNN: the float convolutions' kernels
+  libdnnl-dev
   # libmujoco-dev's CMake target names libqhull_r's include folder, which libqhull-dev provides.
   libmujoco-dev libqhull-dev libosmesa6-dev
   # the Python module (python/) and its tests

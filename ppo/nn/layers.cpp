@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
+#include "ppo/nn/conv_onednn.h"
 #include "util/eigen.h"
 #include <omp.h>
 
@@ -140,7 +142,17 @@ class Conv2d final : public Layer<T> {
     q_ = k_ / s_;
     hp_ = ho_ + q_ - 1;
     wp_ = wo_ + q_ - 1;
-    if (algo == ConvAlgorithm::kAuto) algo = pick_conv_algorithm(in, k, s);
+    if (algo == ConvAlgorithm::kAuto)
+      algo = std::is_same_v<T, float> && onednn_available() ? ConvAlgorithm::kOneDnn : pick_conv_algorithm(in, k, s);
+    if (algo == ConvAlgorithm::kOneDnn) {
+      if (!std::is_same_v<T, float>) throw std::invalid_argument("conv2d: the oneDNN algorithm computes in float only");
+      dnn_ = std::make_unique<OneDnnConv>(in, out, k, s);
+      // With fewer than 16 input channels (conv1 on 4 frames) oneDNN's weight gradient has no
+      // AVX-512 kernel and runs its AVX2 one: 19.3 ms at batch 128 against the shifted
+      // algorithm's 11.0 (`nn-bench --layers`), so that backward pass stays Kerb's own.
+      dnn_backward_ = in.c >= 16;
+      algo = pick_conv_algorithm(in, k, s);
+    }
     if (algo == ConvAlgorithm::kShifted && !can_shift(k, s))
       throw std::invalid_argument("conv2d: the shifted algorithm needs a stride (at most 16) that divides the kernel");
     shifted_ = algo == ConvAlgorithm::kShifted;
@@ -164,7 +176,19 @@ class Conv2d final : public Layer<T> {
       torch_default(p_, wsize(), p_ + wsize(), o_, fan_in, rng);
     }
   }
+  bool can_block_output() const override { return dnn_ && o_ % 16 == 0; }
+  bool can_block_input() const override { return dnn_ && dnn_backward_ && in_.c % 16 == 0; }
+  void set_blocked(bool input, bool output) override {
+    if constexpr (std::is_same_v<T, float>) {
+      if (!dnn_) throw std::logic_error("conv2d: only the oneDNN algorithm takes a blocked layout");
+      dnn_ = std::make_unique<OneDnnConv>(in_, o_, k_, s_, input, output);
+      out_blocked_ = output;
+    }
+  }
   void forward(const Mat<T>& x, Mat<T>& y) override {
+    if constexpr (std::is_same_v<T, float>) {
+      if (dnn_) return dnn_->forward(x.data(), static_cast<int>(x.rows()), p_, p_ + wsize(), y.data());
+    }
     if (shifted_) regroup_weights();
     for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m) {
       if (shifted_) forward_shifted(w, x, y, n0, m);
@@ -172,6 +196,21 @@ class Conv2d final : public Layer<T> {
     });
   }
   void backward(const Mat<T>& x, const Mat<T>&, const Mat<T>& dy, Mat<T>* dx) override {
+    if constexpr (std::is_same_v<T, float>) {
+      if (dnn_ && dnn_backward_)
+        return dnn_->backward(x.data(), dy.data(), static_cast<int>(x.rows()), p_, g_, g_ + wsize(), dx ? dx->data() : nullptr);
+      if (out_blocked_) {  // Kerb's own backward reads dy in CHW
+        dy_chw_.resize(dy.rows(), dy.cols());
+        dnn_->output_to_chw(dy.data(), static_cast<int>(dy.rows()), dy_chw_.data());
+        return own_backward(x, dy_chw_, dx);
+      }
+    }
+    own_backward(x, dy, dx);
+  }
+
+ private:
+  // Kerb's own algorithms' backward pass (im2col or shifted), dy in CHW.
+  void own_backward(const Mat<T>& x, const Mat<T>& dy, Mat<T>* dx) {
     if (shifted_) regroup_weights();
     const int parts = for_each_part(x.rows(), [&](Work& w, Eigen::Index n0, int m) {
       if (shifted_) backward_shifted(w, x, dy, dx, n0, m);
@@ -403,6 +442,10 @@ class Conv2d final : public Layer<T> {
   T* p_ = nullptr;
   T* g_ = nullptr;
   Mat<T> wq_;               // shifted path: the weights regrouped, one (O, C*s*s) block per kernel offset
+  std::unique_ptr<OneDnnConv> dnn_;  // the oneDNN path (float): forward, and backward where dnn_backward_
+  bool dnn_backward_ = false;
+  bool out_blocked_ = false;
+  Mat<T> dy_chw_;  // dy reordered to CHW for the own backward of a blocked output
   std::vector<Work> work_;  // one per thread
 };
 
@@ -416,6 +459,7 @@ class Activation final : public Layer<T> {
   std::string name() const override { return kind_; }
   Shape output_shape() const override { return in_; }
   bool has_kinks() const override { return kind_ == "relu"; }
+  bool elementwise() const override { return true; }
   void forward(const Mat<T>& x, Mat<T>& y) override {
     if (kind_ == "relu") y = x.cwiseMax(T(0));
     else if (kind_ == "tanh") y = x.array().tanh().matrix();

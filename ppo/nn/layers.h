@@ -51,17 +51,28 @@ class Layer {
   virtual void backward(const Mat<T>& x, const Mat<T>& y, const Mat<T>& dy, Mat<T>* dx) = 0;
   // Whether dy/dx has kinks (ReLU): the gradient check skips coordinates that straddle one.
   virtual bool has_kinks() const { return false; }
+
+  // oneDNN's channel-blocked layout (nChw16c) between two convolutions, agreed by
+  // Sequential::finalize so that no reorder to CHW and back runs between them: a layer says whether
+  // it can give its output or take its input (and give its input gradient) in that layer, and an
+  // elementwise layer passes any layout through. Only Conv2d on oneDNN takes part.
+  virtual bool elementwise() const { return false; }
+  virtual bool can_block_output() const { return false; }
+  virtual bool can_block_input() const { return false; }
+  virtual void set_blocked(bool input, bool output) { (void)input, (void)output; }
 };
 
 template <class T>
 std::unique_ptr<Layer<T>> make_linear(Shape in, int out);
 // How a Conv2d computes. kIm2col: one GEMM over a patch matrix. kShifted (a stride that divides
 // the kernel): space-to-depth, then one GEMM per kernel block read in place, no patch matrix, at the
-// cost of computing (and discarding) a border. kAuto: shifted where that border is <= 25% of the
-// work (conv1 and conv2 of the Nature CNN), else im2col. Both give the same values up to summation
-// order.
-enum class ConvAlgorithm { kAuto, kIm2col, kShifted };
-// The algorithm kAuto resolves to for a convolution of this shape (never kAuto).
+// cost of computing (and discarding) a border. kOneDnn (float only, in a build with oneDNN):
+// oneDNN's JIT kernels (ppo/nn/conv_onednn.h). kAuto: oneDNN for float where the build has it;
+// otherwise shifted where that border is <= 25% of the work (conv1 and conv2 of the Nature CNN),
+// else im2col. All give the same values up to summation order.
+enum class ConvAlgorithm { kAuto, kIm2col, kShifted, kOneDnn };
+// The one of Kerb's own algorithms (im2col or shifted) kAuto resolves to for this shape: always
+// for double, and for float in a build without oneDNN.
 ConvAlgorithm pick_conv_algorithm(Shape in, int kernel, int stride);
 
 template <class T>

@@ -40,6 +40,17 @@ void Sequential<T>::finalize() {
   }
   acts_.resize(layers_.size());
   deltas_.resize(layers_.size());
+  // Blocked hand-offs: a layer that can give its output blocked, then only elementwise layers, then
+  // one that can take it.
+  std::vector<char> in_blocked(layers_.size(), 0), out_blocked(layers_.size(), 0);
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    if (!layers_[i]->can_block_output()) continue;
+    std::size_t j = i + 1;
+    while (j < layers_.size() && layers_[j]->elementwise()) ++j;
+    if (j < layers_.size() && layers_[j]->can_block_input()) out_blocked[i] = in_blocked[j] = 1;
+  }
+  for (std::size_t i = 0; i < layers_.size(); ++i)
+    if (in_blocked[i] || out_blocked[i]) layers_[i]->set_blocked(in_blocked[i], out_blocked[i]);
   finalized_ = true;
 }
 

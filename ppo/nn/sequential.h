@@ -49,7 +49,9 @@ class Sequential {
   Shape output_shape() const { return shape_; }
   std::size_t num_layers() const { return layers_.size(); }
   const Layer<T>& layer(std::size_t i) const { return *layers_[i]; }
-  // Layer i's output from the last forward() in training mode (inference mode keeps none).
+  // Layer i's output from the last forward() in training mode (inference mode keeps none). Between
+  // two oneDNN convolutions it is in oneDNN's blocked layout (Layer::set_blocked); the output of
+  // the network and of every layer after a fully connected one is CHW.
   const Mat<T>& output(std::size_t i) const { return acts_.at(i); }
   // The parameter offset and count of layer i inside params().
   std::size_t param_offset(std::size_t i) const;

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "optim/adam.h"
+#include "ppo/nn/conv_onednn.h"
 #include "ppo/nn/sequential.h"
 
 using namespace kerb;
@@ -107,13 +108,14 @@ void layer_breakdown(GemmBaseline& g, int reps, int batch, double width, int hid
   nn::Shape s{4, 84, 84};
   auto conv = [&](int out, int k, int stride) {
     const bool first = entries.empty();
-    const nn::ConvAlgorithm picked = nn::pick_conv_algorithm(s, k, stride);
+    const nn::ConvAlgorithm picked = nn::onednn_available() ? nn::ConvAlgorithm::kOneDnn : nn::pick_conv_algorithm(s, k, stride);
     const nn::Shape in = s;
     auto add = [&](nn::ConvAlgorithm a, const char* label) {
       entries.push_back({nn::make_conv2d<float>(in, out, k, stride, a), in, first, a == picked, label});
     };
     add(nn::ConvAlgorithm::kIm2col, picked == nn::ConvAlgorithm::kIm2col ? "im2col (picked)" : "im2col");
     if (k % stride == 0) add(nn::ConvAlgorithm::kShifted, picked == nn::ConvAlgorithm::kShifted ? "shifted (picked)" : "shifted");
+    if (nn::onednn_available()) add(nn::ConvAlgorithm::kOneDnn, picked == nn::ConvAlgorithm::kOneDnn ? "oneDNN (picked)" : "oneDNN");
     s = entries.back().layer->output_shape();
   };
   auto other = [&](std::unique_ptr<nn::Layer<float>> l) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gradient_check.h"
+#include "ppo/nn/conv_onednn.h"
 #include "ppo/nn/sequential.h"
 
 using namespace kerb::nn;
@@ -113,6 +114,81 @@ TEST(Conv2d, ThreadPartsMatchOneThread) {
     EXPECT_LT((y[0] - y[1]).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((dx[0] - dx[1]).cwiseAbs().maxCoeff(), 1e-12);
     for (std::size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(grads[0][i], grads[1][i], 1e-10) << "parameter " << i;
+  }
+}
+
+// oneDNN's float convolution against Kerb's im2col one run in double on the same float values:
+// forward, input gradient, and weight and bias gradients (added to what the buffers held), over
+// the Nature CNN's three shapes at half width, one with 16+ input channels (oneDNN's own
+// backward), one with fewer (Kerb's), odd sizes and batches that are not a multiple of a block.
+TEST(Conv2d, OneDnnMatchesIm2colInDouble) {
+  if (!onednn_available()) GTEST_SKIP() << "this build has no oneDNN";
+  struct Case {
+    Shape in;
+    int out, k, s, batch;
+  };
+  for (const Case& c : {Case{{4, 84, 84}, 16, 8, 4, 9}, Case{{16, 20, 20}, 32, 4, 2, 13}, Case{{32, 9, 9}, 32, 3, 1, 128},
+                        Case{{17, 11, 10}, 5, 3, 2, 3}}) {
+    auto fast = make_conv2d<float>(c.in, c.out, c.k, c.s, ConvAlgorithm::kOneDnn);
+    auto ref = make_conv2d<double>(c.in, c.out, c.k, c.s, ConvAlgorithm::kIm2col);
+    const std::size_t np = fast->num_params();
+    std::vector<float> p(np), g(np, 0.5f);
+    std::vector<double> pd(np), gd(np, 0.5);
+    fast->bind(p.data(), g.data());
+    std::mt19937_64 rng(3);
+    fast->init(InitKind::kTorchDefault, 1.0, rng);
+    for (std::size_t i = fast->num_weights(); i < np; ++i) p[i] = 0.05f * static_cast<float>(i % 7);
+    for (std::size_t i = 0; i < np; ++i) pd[i] = p[i];
+    ref->bind(pd.data(), gd.data());
+    const int n_out = fast->output_shape().size();
+    const Mat<float> x = Mat<float>::Random(c.batch, c.in.size()), dy = Mat<float>::Random(c.batch, n_out);
+    Mat<float> y(c.batch, n_out), dx(c.batch, c.in.size());
+    Mat<double> yd(c.batch, n_out), dxd(c.batch, c.in.size());
+    fast->forward(x, y);
+    fast->backward(x, y, dy, &dx);
+    const Mat<double> xd = x.cast<double>(), dyd = dy.cast<double>();
+    ref->forward(xd, yd);
+    ref->backward(xd, yd, dyd, &dxd);
+    const std::string what = fast->name() + " batch " + std::to_string(c.batch);
+    auto rel = [](const auto& a, const auto& b) { return (a - b).cwiseAbs().maxCoeff() / (1e-6 + b.cwiseAbs().maxCoeff()); };
+    EXPECT_LT(rel(y.cast<double>(), yd), 1e-5) << what;
+    EXPECT_LT(rel(dx.cast<double>(), dxd), 1e-5) << what;
+    const Eigen::Map<const Eigen::VectorXf> gf(g.data(), np);
+    const Eigen::Map<const Eigen::VectorXd> gr(gd.data(), np);
+    EXPECT_LT(rel(gf.cast<double>(), gr), 1e-5) << what;
+    EXPECT_GT(gr.cwiseAbs().maxCoeff(), 1.0) << what;
+  }
+  EXPECT_THROW(make_conv2d<double>(Shape{1, 9, 9}, 2, 3, 1, ConvAlgorithm::kOneDnn), std::invalid_argument);
+}
+
+// The Nature CNN at half width in float on oneDNN, its convolutions handing each other blocked
+// tensors (conv1's own backward taking its dy back to CHW), against the same network in double on
+// Kerb's own algorithms: the output, the input-side gradient chain and every parameter gradient.
+TEST(Conv2d, OneDnnNetworkWithBlockedHandOffsMatchesDouble) {
+  if (!onednn_available()) GTEST_SKIP() << "this build has no oneDNN";
+  auto f = nature_cnn<float>(Shape{4, 84, 84}, 64, 0.5);
+  auto d = nature_cnn<double>(Shape{4, 84, 84}, 64, 0.5);
+  f.init(InitKind::kOrthogonal, 1.4142, 1.4142, 9);
+  for (std::size_t i = 0; i < f.params().size(); ++i) d.params()[i] = f.params()[i];
+  const int n = 19;
+  const Mat<float> x = Mat<float>::Random(n, 4 * 84 * 84).cwiseAbs(), dy = Mat<float>::Random(n, 64);
+  const Mat<double> xd = x.cast<double>();  // backward() reads the input forward() saw
+  const Mat<float>& y = f.forward(x);
+  const Mat<double>& yd = d.forward(xd);
+  f.zero_grad(), d.zero_grad();
+  f.backward(dy);
+  d.backward(dy.cast<double>());
+  EXPECT_LT((y.cast<double>() - yd).cwiseAbs().maxCoeff() / yd.cwiseAbs().maxCoeff(), 1e-5);
+  for (std::size_t l = 0; l < f.num_layers(); ++l) {
+    const std::size_t off = f.param_offset(l), np = f.layer(l).num_params();
+    if (np == 0) continue;
+    double err = 0, scale = 0;
+    for (std::size_t i = off; i < off + np; ++i) {
+      err = std::max(err, std::abs(double(f.grads()[i]) - d.grads()[i]));
+      scale = std::max(scale, std::abs(d.grads()[i]));
+    }
+    EXPECT_GT(scale, 0.0) << f.layer(l).name();
+    EXPECT_LT(err / scale, 1e-4) << f.layer(l).name() << " layer " << l;
   }
 }
 

@@ -221,3 +221,25 @@ TEST(Training, SlipperyAntResumesAcrossAFrictionChangeAndLogsPlasticity) {
   }
   fs::remove_all(root);
 }
+
+// The main job's pixel network (oneDNN's convolutions where the build has them, on two threads:
+// data-parallel halves of each minibatch) is deterministic: a run paused after two updates and
+// resumed ends on the uninterrupted run's weights and episodes, bit for bit.
+TEST(Training, CarRacingPixelsResumeBitForBit) {
+  const fs::path root = fs::temp_directory_path() / "kerb_training_carracing_test";
+  fs::remove_all(root);
+  const fs::path a = root / "straight", b = root / "paused";
+  PpoConfig c = defaults_for("carracing");
+  c.rollout_steps = 64;  // 512 steps an update
+  c.total_steps = 2048;
+  c.checkpoint_every = 1024;
+  c.eval_every = 0;
+  c.eval_episodes = 1;
+  c.threads = 2;
+  ASSERT_EQ(Trainer(c, a.string(), {"test"}).run(false), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(false, 1024), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(true), 0);
+  EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
+  EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));
+  fs::remove_all(root);
+}
