@@ -13,24 +13,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(KERB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(KERB_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 option(KERB_NATIVE "Optimise for this machine (-march=native)" ON)
-# oneDNN's library runs on GCC's OpenMP runtime: the sanitizer and fuzzing builds (clang's libomp)
-# test Kerb's own convolutions instead.
-if(KERB_SANITIZE OR KERB_FUZZ)
-  set(KERB_ONEDNN_DEFAULT OFF)
-else()
-  set(KERB_ONEDNN_DEFAULT ON)
-endif()
-option(KERB_ONEDNN "Compute float convolutions with oneDNN (libdnnl-dev)" ${KERB_ONEDNN_DEFAULT})
 option(KERB_BUILD_TESTS "Build the test suite" ON)
 option(KERB_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
-# The Python module needs pybind11 and Python's headers; an ASan build cannot be loaded by an
-# uninstrumented interpreter, so it builds none.
+# The sanitizer and fuzzing builds leave out two parts: the Python module (an ASan build cannot be
+# loaded by an uninstrumented interpreter) and oneDNN, whose library runs on GCC's OpenMP runtime
+# rather than clang's libomp (they test Kerb's own convolutions instead).
 if(KERB_SANITIZE OR KERB_FUZZ)
-  set(KERB_PYTHON_DEFAULT OFF)
+  set(KERB_OPTIONAL_DEFAULT OFF)
 else()
-  set(KERB_PYTHON_DEFAULT ON)
+  set(KERB_OPTIONAL_DEFAULT ON)
 endif()
-option(KERB_PYTHON "Build the Python module kerb (python/)" ${KERB_PYTHON_DEFAULT})
+option(KERB_ONEDNN "Compute float convolutions with oneDNN (libdnnl-dev)" ${KERB_OPTIONAL_DEFAULT})
+option(KERB_PYTHON "Build the Python module kerb (python/)" ${KERB_OPTIONAL_DEFAULT})
 
 include(GNUInstallDirs)
 include(cmake/KerbWarnings.cmake)
