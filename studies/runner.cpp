@@ -21,6 +21,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "dqn/config.h"
+#include "ppo/config.h"
 #include "util/csv_table.h"
 #include "util/file_io.h"
 #include "util/provenance.h"
@@ -55,26 +57,34 @@ std::pair<long, double> last_update(const std::string& dir) {
 
 namespace {
 
-// "key: value" lines of two resolved configs -> "key: a -> b; ...".
-std::string config_diff(const std::string& before, const std::string& after) {
-  auto parse = [](const std::string& text) {
-    std::map<std::string, std::string> kv;
-    std::stringstream ss(text);
-    std::string line;
-    while (std::getline(ss, line)) {
-      const auto c = line.find(": ");
-      if (c != std::string::npos) kv[line.substr(0, c)] = line.substr(c + 2);
-    }
-    return kv;
-  };
-  const auto a = parse(before), b = parse(after);
+std::map<std::string, std::string> config_keys(const std::string& text) {
+  std::map<std::string, std::string> kv;
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line)) {
+    const auto c = line.find(": ");
+    if (c != std::string::npos) kv[line.substr(0, c)] = line.substr(c + 2);
+  }
+  return kv;
+}
+
+// "key: value" lines of two resolved configs -> "key: a -> b; ...", empty when they agree. A key
+// the run's config lacks (Kerb added it after the run was written) agrees when the new config
+// holds the key's built-in default (`defaults`: the learner's default config as text), which is
+// how Kerb adds keys: the program that wrote the run behaved as that default does.
+std::string config_diff(const std::string& before, const std::string& after, const std::string& defaults) {
+  const auto a = config_keys(before), b = config_keys(after), d = config_keys(defaults);
   std::string out;
   for (const auto& [k, v] : b) {
     const auto it = a.find(k);
+    if (it == a.end()) {
+      const auto def = d.find(k);
+      if (def != d.end() && def->second == v) continue;
+    }
     const std::string old = it == a.end() ? "(unset)" : it->second;
     if (old != v) out += fmt::format("{}{}: {} -> {}", out.empty() ? "" : "; ", k, old, v);
   }
-  return out.empty() ? "formatting only" : out;
+  return out;
 }
 
 }  // namespace
@@ -187,7 +197,11 @@ std::vector<RunState> scan_runs(const StudySpec& spec) {
     const std::string& want = run.config_yaml;
     if (fs::exists(dir + "/study.yaml")) {
       const std::string had = util::read_file(dir + "/study.yaml");
-      if (had != want) st.changed = true, st.diff = config_diff(had, want);
+      if (had != want) {
+        const std::string defaults = run.learner == "dqn" ? dqn::to_yaml(dqn::DqnConfig{}) : ppo::to_yaml(ppo::PpoConfig{});
+        st.diff = config_diff(had, want, defaults);
+        st.changed = !st.diff.empty();
+      }
     }
     if (fs::exists(dir + "/result.json")) {
       try {

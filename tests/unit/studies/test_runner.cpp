@@ -124,6 +124,18 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
   EXPECT_EQ(rep.runs.size(), 3u);
   EXPECT_EQ(rep.unfinished, 0);
 
+  // A key Kerb added after a run was written is missing from its study.yaml; at its default it is
+  // no change (the rerun finds every run finished), while any other difference is.
+  for (const auto& e : fs::directory_iterator(s.out + "/runs")) {
+    if (!e.is_directory()) continue;
+    const std::string path = (e.path() / "study.yaml").string();
+    std::string y = kerb::util::read_file(path);
+    const auto at = y.find("beta_action: mean\n");
+    ASSERT_NE(at, std::string::npos) << path;
+    kerb::util::write_file_atomic(path, y.erase(at, std::string("beta_action: mean\n").size()));
+  }
+  EXPECT_NO_THROW(run_study(s, opt, log));
+
   // Editing the study so that the runs' config changes is detected, not silently mixed.
   std::string text = tiny_study((dir / "out").string(), 40960, 3);
   text.replace(text.find("beta2: 0.999"), 12, "beta2: 0.99");
