@@ -189,6 +189,7 @@ std::string manifest_path(const StudySpec& s) { return s.out + "/manifest.json";
 
 std::vector<RunState> scan_runs(const StudySpec& spec) {
   const Manifest m = load_manifest(manifest_path(spec));
+  const std::string ppo_defaults = ppo::to_yaml(ppo::PpoConfig{}), dqn_defaults = dqn::to_yaml(dqn::DqnConfig{});
   std::vector<RunState> states;
   for (const auto& run : spec.runs) {
     RunState st;
@@ -198,8 +199,7 @@ std::vector<RunState> scan_runs(const StudySpec& spec) {
     if (fs::exists(dir + "/study.yaml")) {
       const std::string had = util::read_file(dir + "/study.yaml");
       if (had != want) {
-        const std::string defaults = run.learner == "dqn" ? dqn::to_yaml(dqn::DqnConfig{}) : ppo::to_yaml(ppo::PpoConfig{});
-        st.diff = config_diff(had, want, defaults);
+        st.diff = config_diff(had, want, run.learner == "dqn" ? dqn_defaults : ppo_defaults);
         st.changed = !st.diff.empty();
       }
     }

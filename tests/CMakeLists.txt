@@ -35,6 +35,9 @@ gtest_discover_tests(kerb_util_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60
 
 add_executable(kerb_nn_tests unit/nn/test_layers.cpp unit/nn/test_weights.cpp)
 target_link_libraries(kerb_nn_tests PRIVATE kerb_nn kerb_flags GTest::gtest_main)
+if(KERB_ONEDNN)  # the oneDNN convolution tests exist only in a build that has it
+  target_compile_definitions(kerb_nn_tests PRIVATE KERB_HAVE_ONEDNN)
+endif()
 gtest_discover_tests(kerb_nn_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(kerb_ppo_tests

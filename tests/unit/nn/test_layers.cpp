@@ -121,8 +121,9 @@ TEST(Conv2d, ThreadPartsMatchOneThread) {
 // forward, input gradient, and weight and bias gradients (added to what the buffers held), over
 // the Nature CNN's three shapes at half width, one with 16+ input channels (oneDNN's own
 // backward), one with fewer (Kerb's), odd sizes and batches that are not a multiple of a block.
+#ifdef KERB_HAVE_ONEDNN
 TEST(Conv2d, OneDnnMatchesIm2colInDouble) {
-  if (!onednn_available()) GTEST_SKIP() << "this build has no oneDNN";
+  ASSERT_TRUE(onednn_available());
   struct Case {
     Shape in;
     int out, k, s, batch;
@@ -165,7 +166,7 @@ TEST(Conv2d, OneDnnMatchesIm2colInDouble) {
 // tensors (conv1's own backward taking its dy back to CHW), against the same network in double on
 // Kerb's own algorithms: the output, the input-side gradient chain and every parameter gradient.
 TEST(Conv2d, OneDnnNetworkWithBlockedHandOffsMatchesDouble) {
-  if (!onednn_available()) GTEST_SKIP() << "this build has no oneDNN";
+  ASSERT_TRUE(onednn_available());
   auto f = nature_cnn<float>(Shape{4, 84, 84}, 64, 0.5);
   auto d = nature_cnn<double>(Shape{4, 84, 84}, 64, 0.5);
   f.init(InitKind::kOrthogonal, 1.4142, 1.4142, 9);
@@ -191,6 +192,8 @@ TEST(Conv2d, OneDnnNetworkWithBlockedHandOffsMatchesDouble) {
     EXPECT_LT(err / scale, 1e-4) << f.layer(l).name() << " layer " << l;
   }
 }
+
+#endif  // KERB_HAVE_ONEDNN
 
 TEST(GradientCheck, EachActivation) {
   for (const char* act : {"relu", "tanh", "elu", "gelu"}) {
