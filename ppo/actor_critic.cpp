@@ -71,9 +71,11 @@ ActorCritic::ActorCritic(const env::EnvSpec& spec, const PpoConfig& cfg)
 void ActorCritic::load_obs(const std::uint8_t* obs, int batch) {
   x_.resize(batch, static_cast<Eigen::Index>(obs_size_));
   if (pixels_) {
-    const Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> m(
-        obs, batch, static_cast<Eigen::Index>(obs_size_));
-    x_ = m.cast<float>() * (1.f / 255.f);
+    // A plain loop, which the compiler vectorises; Eigen's cast from bytes runs one pixel at a
+    // time (4% of the main job). The same float products either way.
+    float* x = x_.data();
+    const std::size_t n = obs_size_ * static_cast<std::size_t>(batch);
+    for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<float>(obs[i]) * (1.f / 255.f);
   } else {
     std::memcpy(x_.data(), obs, sizeof(float) * obs_size_ * batch);
   }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include <oneapi/dnnl/dnnl.hpp>
@@ -14,6 +15,10 @@
 namespace kerb::nn {
 
 bool onednn_available() { return true; }
+
+bool onednn_space_to_depth_backward(Shape in, int k, int s) {
+  return in.c < 16 && s > 1 && k % s == 0 && 16 % s == 0 && (in.c * s * s) % 16 == 0;
+}
 
 namespace {
 
@@ -47,6 +52,72 @@ struct Staged {
   }
 };
 
+// The space-to-depth form of a convolution's input: channel c*s*s + dy*s + dx of block (by, bx)
+// holds pixel (by*s + dy, bx*s + dx) of channel c; hp x wp blocks, the rows and columns past them
+// cropped (no output reads them). Stored in nChw16c, where a run of s pixels of one input row is s
+// consecutive floats of one block (16 % s == 0).
+struct SpaceToDepth {
+  Shape in;
+  int s, hp, wp;
+  std::size_t size() const { return static_cast<std::size_t>(in.c) * s * s * hp * wp; }
+
+  // Calls f(pixel row of sample j, channel c, input row y (< hp*s), its first float in the blocked tensor).
+  template <class F>
+  void for_each_row(int n, F&& f) const {
+    const int blocks = in.c * s * s / 16;
+    const std::size_t plane = static_cast<std::size_t>(hp) * wp * 16;
+    for (int j = 0; j < n; ++j)
+      for (int c = 0; c < in.c; ++c)
+        for (int y = 0; y < hp * s; ++y) {
+          const int ch = c * s * s + (y % s) * s;
+          const std::size_t pixel_row = (static_cast<std::size_t>(j) * in.c + c) * in.h + y;
+          f(pixel_row, (static_cast<std::size_t>(j) * blocks + ch / 16) * plane + static_cast<std::size_t>(y / s) * wp * 16 + ch % 16);
+        }
+  }
+  void pack(const float* x, int n, float* xs) const {
+    with_stride([&](auto S) {
+      for_each_row(n, [&](std::size_t row, std::size_t at) {
+        const float* src = x + row * in.w;
+        for (int bx = 0; bx < wp; ++bx) std::copy_n(src + bx * S(), S(), xs + at + bx * 16);
+      });
+    });
+  }
+  // The inverse, zero where the crop dropped pixels.
+  void unpack(const float* xs, int n, float* x) const {
+    std::fill(x, x + static_cast<std::size_t>(n) * in.size(), 0.f);
+    with_stride([&](auto S) {
+      for_each_row(n, [&](std::size_t row, std::size_t at) {
+        float* dst = x + row * in.w;
+        for (int bx = 0; bx < wp; ++bx) std::copy_n(xs + at + bx * 16, S(), dst + bx * S());
+      });
+    });
+  }
+  // The stride as a compile-time constant (a divisor of 16 above 1): runs of s floats are then
+  // copied inline instead of by one memmove call each (7 ms against 2 for conv1 at batch 128).
+  template <class F>
+  void with_stride(F&& f) const {
+    switch (s) {
+      case 2: return f(std::integral_constant<int, 2>{});
+      case 4: return f(std::integral_constant<int, 4>{});
+      case 8: return f(std::integral_constant<int, 8>{});
+      default: return f(std::integral_constant<int, 16>{});
+    }
+  }
+  // Weights (O, C, k, k) <-> the stride-1 convolution's (O, C*s*s, q, q).
+  template <class F>
+  void for_each_weight(int o, int k, F&& f) const {
+    const int q = k / s;
+    for (int i = 0; i < o; ++i)
+      for (int c = 0; c < in.c; ++c)
+        for (int ky = 0; ky < k; ++ky)
+          for (int kx = 0; kx < k; ++kx) {
+            const int ch = c * s * s + (ky % s) * s + kx % s;
+            f(((static_cast<std::size_t>(i) * in.c + c) * k + ky) * k + kx,
+              ((static_cast<std::size_t>(i) * in.c * s * s + ch) * q + ky / s) * q + kx / s);
+          }
+  }
+};
+
 }  // namespace
 
 // The primitives and buffers for one batch size and thread count.
@@ -70,6 +141,25 @@ struct OneDnnConv::Impl {
   bool src_blocked = false, dst_blocked = false;
   dnnl::stream stream{cpu_engine()};
   std::vector<std::unique_ptr<Prims>> cache;
+  // Backward through the space-to-depth form (onednn_space_to_depth_backward): the stride-1
+  // convolution, its weights and weight gradient, the packed input and its gradient.
+  std::optional<SpaceToDepth> s2d;
+  std::unique_ptr<OneDnnConv> s2d_conv;
+  std::vector<float> s2d_w, s2d_gw, s2d_x, s2d_dx;
+
+  void backward_s2d(const float* x, const float* dy, int n, const float* w, float* gw, float* gb, float* dx) {
+    const SpaceToDepth& t = *s2d;
+    s2d_x.resize(static_cast<std::size_t>(n) * t.size());  // no-op once sized for the largest batch
+    t.pack(x, n, s2d_x.data());
+    if (dx) {
+      s2d_dx.resize(s2d_x.size());
+      t.for_each_weight(o, k, [&](std::size_t i, std::size_t j) { s2d_w[j] = w[i]; });
+    }
+    std::fill(s2d_gw.begin(), s2d_gw.end(), 0.f);
+    s2d_conv->backward(s2d_x.data(), dy, n, s2d_w.data(), s2d_gw.data(), gb, dx ? s2d_dx.data() : nullptr);
+    t.for_each_weight(o, k, [&](std::size_t i, std::size_t j) { gw[i] += s2d_gw[j]; });
+    if (dx) t.unpack(s2d_dx.data(), n, dx);
+  }
 
   // oneDNN splits its work over omp_get_max_threads() threads, fixed when a primitive is made, and
   // some kernels wait at a barrier for all of them; inside a parallel region a nested one gets a
@@ -120,6 +210,14 @@ OneDnnConv::OneDnnConv(Shape in, int out, int k, int s, bool src_blocked, bool d
   impl_->ho = (in.h - k) / s + 1;
   impl_->wo = (in.w - k) / s + 1;
   if (impl_->ho <= 0 || impl_->wo <= 0) throw std::invalid_argument("conv2d: kernel larger than its input");
+  if (onednn_space_to_depth_backward(in, k, s)) {
+    const int q = k / s;
+    const SpaceToDepth t{in, s, impl_->ho + q - 1, impl_->wo + q - 1};
+    impl_->s2d = t;
+    impl_->s2d_conv = std::make_unique<OneDnnConv>(Shape{in.c * s * s, t.hp, t.wp}, out, q, 1, true, dst_blocked);
+    impl_->s2d_w.assign(static_cast<std::size_t>(out) * in.c * k * k, 0.f);
+    impl_->s2d_gw.assign(impl_->s2d_w.size(), 0.f);
+  }
 }
 
 OneDnnConv::~OneDnnConv() = default;
@@ -140,6 +238,7 @@ void OneDnnConv::forward(const float* x, int n, const float* w, const float* b, 
 }
 
 void OneDnnConv::backward(const float* x, const float* dy, int n, const float* w, float* gw, float* gb, float* dx) {
+  if (impl_->s2d) return impl_->backward_s2d(x, dy, n, w, gw, gb, dx);
   Prims& p = impl_->prims(n);
   dnnl::stream& st = impl_->stream;
   p.w_src.bind(x), p.w_ddst.bind(dy), p.w_dw.bind(p.dw.data());
@@ -192,6 +291,7 @@ void OneDnnConv::output_to_chw(const float* y, int n, float* chw) {
 namespace kerb::nn {
 
 bool onednn_available() { return false; }
+bool onednn_space_to_depth_backward(Shape, int, int) { return false; }
 
 struct OneDnnConv::Impl {};
 

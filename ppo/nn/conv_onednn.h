@@ -18,6 +18,12 @@ namespace kerb::nn {
 // Whether this build has oneDNN (the Debian package libdnnl-dev; CMake option KERB_ONEDNN).
 bool onednn_available();
 
+// Whether OneDnnConv's backward pass for a convolution with fewer than 16 input channels runs as
+// the equivalent stride-1 convolution over the input's space-to-depth form (C*s*s channels on the
+// grid of s x s blocks), for which oneDNN has AVX-512 kernels: a stride that divides the kernel and
+// 16, and C*s*s a multiple of 16 (conv1 of the Nature CNN: 4 frames, 8x8 / 4 -> 64 channels, 2x2 / 1).
+bool onednn_space_to_depth_backward(Shape in, int kernel, int stride);
+
 class OneDnnConv {
  public:
   // Throws std::runtime_error when the build has no oneDNN. src_blocked / dst_blocked: the input
@@ -30,7 +36,8 @@ class OneDnnConv {
 
   // y (n rows of O*Ho*Wo) = conv(x (n rows of C*H*W); w, b).
   void forward(const float* x, int n, const float* w, const float* b, float* y);
-  // Adds dL/dw to gw and dL/db to gb; writes dL/dx when dx is not null.
+  // Adds dL/dw to gw and dL/db to gb; writes dL/dx when dx is not null. With fewer than 16 input
+  // channels, see onednn_space_to_depth_backward.
   void backward(const float* x, const float* dy, int n, const float* w, float* gw, float* gb, float* dx);
   // n rows of an output-shaped tensor in this conv's output layout, written to chw in CHW.
   void output_to_chw(const float* y, int n, float* chw);

@@ -149,8 +149,10 @@ class Conv2d final : public Layer<T> {
       dnn_ = std::make_unique<OneDnnConv>(in, out, k, s);
       // With fewer than 16 input channels (conv1 on 4 frames) oneDNN's weight gradient has no
       // AVX-512 kernel and runs its AVX2 one: 19.3 ms at batch 128 against the shifted
-      // algorithm's 11.0 (`nn-bench --layers`), so that backward pass stays Kerb's own.
-      dnn_backward_ = in.c >= 16;
+      // algorithm's 11.0 (`nn-bench --layers`). Through the space-to-depth form (a 2x2 / 1
+      // convolution over 64 channels) it has one: 12.1 ms against the shifted algorithm's 15.7 in
+      // one nn-bench process. Without that form the backward pass stays Kerb's own.
+      dnn_backward_ = in.c >= 16 || onednn_space_to_depth_backward(in, k, s);
       algo = pick_conv_algorithm(in, k, s);
     }
     if (algo == ConvAlgorithm::kShifted && !can_shift(k, s))

@@ -119,8 +119,9 @@ TEST(Conv2d, ThreadPartsMatchOneThread) {
 
 // oneDNN's float convolution against Kerb's im2col one run in double on the same float values:
 // forward, input gradient, and weight and bias gradients (added to what the buffers held), over
-// the Nature CNN's three shapes at half width, one with 16+ input channels (oneDNN's own
-// backward), one with fewer (Kerb's), odd sizes and batches that are not a multiple of a block.
+// the Nature CNN's three shapes at half width; fewer than 16 input channels through the
+// space-to-depth form (input rows and columns past its blocks cropped, strides 4 and 2) and
+// without it (stride 3: Kerb's backward); odd sizes; batches that are not a multiple of a block.
 #ifdef KERB_HAVE_ONEDNN
 TEST(Conv2d, OneDnnMatchesIm2colInDouble) {
   ASSERT_TRUE(onednn_available());
@@ -129,7 +130,8 @@ TEST(Conv2d, OneDnnMatchesIm2colInDouble) {
     int out, k, s, batch;
   };
   for (const Case& c : {Case{{4, 84, 84}, 16, 8, 4, 9}, Case{{16, 20, 20}, 32, 4, 2, 13}, Case{{32, 9, 9}, 32, 3, 1, 128},
-                        Case{{17, 11, 10}, 5, 3, 2, 3}}) {
+                        Case{{17, 11, 10}, 5, 3, 2, 3}, Case{{4, 86, 87}, 32, 8, 4, 5}, Case{{3, 84, 84}, 16, 8, 4, 2},
+                        Case{{4, 13, 11}, 7, 4, 2, 3}, Case{{2, 12, 12}, 3, 3, 3, 2}}) {
     auto fast = make_conv2d<float>(c.in, c.out, c.k, c.s, ConvAlgorithm::kOneDnn);
     auto ref = make_conv2d<double>(c.in, c.out, c.k, c.s, ConvAlgorithm::kIm2col);
     const std::size_t np = fast->num_params();
@@ -160,6 +162,11 @@ TEST(Conv2d, OneDnnMatchesIm2colInDouble) {
     EXPECT_GT(gr.cwiseAbs().maxCoeff(), 1.0) << what;
   }
   EXPECT_THROW(make_conv2d<double>(Shape{1, 9, 9}, 2, 3, 1, ConvAlgorithm::kOneDnn), std::invalid_argument);
+  EXPECT_TRUE(onednn_space_to_depth_backward(Shape{4, 84, 84}, 8, 4));
+  EXPECT_TRUE(onednn_space_to_depth_backward(Shape{4, 13, 11}, 4, 2));
+  EXPECT_FALSE(onednn_space_to_depth_backward(Shape{2, 12, 12}, 3, 3));
+  EXPECT_FALSE(onednn_space_to_depth_backward(Shape{2, 12, 12}, 4, 2));  // 8 channels: not a block
+  EXPECT_FALSE(onednn_space_to_depth_backward(Shape{16, 20, 20}, 4, 2));
 }
 
 // The Nature CNN at half width in float on oneDNN, its convolutions handing each other blocked
