@@ -14,6 +14,7 @@ add_executable(kerb_env_tests
   unit/env/test_vector_env.cpp
   unit/env/test_subnormals.cpp
   unit/env/test_video.cpp
+  unit/env/test_episodes.cpp
 )
 target_link_libraries(kerb_env_tests PRIVATE kerb_env kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json GIF::GIF
   opencv_imgcodecs opencv_imgproc opencv_videoio)

@@ -1,6 +1,7 @@
 // dqn-eval: the greedy policy of a DQN run on held-out tracks, true reward, as JSON (ppo-eval's
 // fields, on the same default tracks).
-//   dqn-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--out eval.json]
+//   dqn-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
+//            [--out eval.json]
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -16,13 +17,14 @@ using namespace kerb::dqn;
 int main(int argc, char** argv) {
   kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
   CLI::App app{"dqn-eval: evaluate a trained DQN run on held-out tracks"};
-  std::string dir, video, out;
+  std::string dir, video, worst_video, out;
   int episodes = 100;
   std::uint64_t seed = 2'000'000'000ull;  // ppo-eval's: disjoint from training and periodic evaluation tracks
   app.add_option("--checkpoint", dir, "run directory (holds config.yaml and model.bin)")->required();
   app.add_option("--episodes", episodes, "episodes (tracks BASE, BASE+1, ...)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "first track seed");
   app.add_option("--video", video, "record the first episode (.mp4 or .gif)");
+  app.add_option("--worst-video", worst_video, "record the lowest-scoring episode, re-played on its track (.mp4 or .gif)");
   app.add_option("--out", out, "also write the JSON here");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -32,8 +34,12 @@ int main(int argc, char** argv) {
     const std::string text = kerb::env::scores_json(r, dir, cfg.env, false, seed, "greedy");
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
-    std::cerr << fmt::format("dqn-eval: {:.2f} +- {:.2f} over {} episodes, lap finished {:.0f}%\n", r.mean(), r.std(),
-                             r.returns.size(), 100 * r.lap_rate());
+    std::cerr << "dqn-eval: " << kerb::env::scores_summary(r, true) << "\n";
+    if (!worst_video.empty()) {
+      const std::size_t w = r.worst(1).front();
+      kerb::env::check_replay(r, w, evaluate(*q, cfg, 1, r.seeds[w], worst_video));
+      std::cerr << fmt::format("dqn-eval: the worst episode (track {}, {:.1f}) is in {}\n", r.seeds[w], r.returns[w], worst_video);
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "dqn-eval: " << e.what() << "\n";

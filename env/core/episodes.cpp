@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "util/subnormals.h"
 
@@ -28,6 +30,33 @@ double EpisodeScores::lap_rate() const {
   return static_cast<double>(std::count(lap_finished.begin(), lap_finished.end(), true)) / lap_finished.size();
 }
 
+ScoreDistribution EpisodeScores::distribution() const {
+  ScoreDistribution d;
+  if (returns.empty()) return d;
+  std::vector<double> x = returns;
+  std::sort(x.begin(), x.end());
+  const auto q = [&](double p) {
+    const double at = p * static_cast<double>(x.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(at));
+    const std::size_t hi = std::min(lo + 1, x.size() - 1);
+    return x[lo] + (at - static_cast<double>(lo)) * (x[hi] - x[lo]);
+  };
+  d.min = x.front(), d.q05 = q(0.05), d.q25 = q(0.25), d.median = q(0.5), d.q75 = q(0.75), d.q95 = q(0.95), d.max = x.back();
+  const std::size_t cut = x.size() / 4;
+  double s = 0;
+  for (std::size_t i = cut; i < x.size() - cut; ++i) s += x[i];
+  d.iqm = s / static_cast<double>(x.size() - 2 * cut);
+  return d;
+}
+
+std::vector<std::size_t> EpisodeScores::worst(std::size_t k) const {
+  std::vector<std::size_t> idx(returns.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return returns[a] < returns[b]; });
+  idx.resize(std::min(k, idx.size()));
+  return idx;
+}
+
 std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, const std::string& env, bool continuous,
                         std::uint64_t first_seed, const std::string& policy) {
   nlohmann::ordered_json j;
@@ -42,7 +71,37 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
   j["lap_finished_rate"] = s.lap_rate();
   j["returns"] = s.returns;
   j["lengths"] = s.lengths;
+  const ScoreDistribution d = s.distribution();
+  j["distribution"] = {{"min", d.min}, {"q05", d.q05}, {"q25", d.q25}, {"median", d.median},
+                       {"q75", d.q75}, {"q95", d.q95}, {"max", d.max}, {"iqm", d.iqm}};
+  j["worst"] = nlohmann::ordered_json::array();
+  for (std::size_t i : s.worst(5)) {
+    nlohmann::ordered_json w;
+    w["seed"] = i < s.seeds.size() ? s.seeds[i] : first_seed + i;
+    w["return"] = s.returns[i];
+    w["length"] = i < s.lengths.size() ? s.lengths[i] : 0;
+    w["lap_finished"] = i < s.lap_finished.size() && s.lap_finished[i];
+    j["worst"].push_back(w);
+  }
   return j.dump(2) + "\n";
+}
+
+std::string scores_summary(const EpisodeScores& s, bool laps) {
+  std::string line = fmt::format("{:.2f} +- {:.2f} over {} episodes", s.mean(), s.std(), s.returns.size());
+  if (!s.returns.empty()) {
+    const ScoreDistribution d = s.distribution();
+    const std::size_t w = s.worst(1).front();
+    line += fmt::format(" (median {:.1f}, IQM {:.1f}, worst {:.1f} on track {})", d.median, d.iqm, s.returns[w], s.seeds[w]);
+  }
+  if (laps) line += fmt::format(", lap finished {:.0f}%", 100 * s.lap_rate());
+  return line;
+}
+
+void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& replay) {
+  if (replay.returns.size() != 1 || replay.returns[0] != all.returns[i] || replay.lengths[0] != all.lengths[i])
+    throw std::runtime_error(fmt::format("the episode re-played on track {} for its video scored {} in {} steps, not {} in {}",
+                                         all.seeds[i], replay.returns.empty() ? 0.0 : replay.returns[0],
+                                         replay.lengths.empty() ? 0 : replay.lengths[0], all.returns[i], all.lengths[i]));
 }
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,

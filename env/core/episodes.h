@@ -12,6 +12,13 @@
 
 namespace kerb::env {
 
+// The shape of a set of returns: quantiles interpolated linearly between order statistics
+// (numpy.percentile's default), and the interquartile mean (the mean of the middle 50%, floor(n/4)
+// episodes cut at each end, as scipy.stats.trim_mean(x, 0.25)).
+struct ScoreDistribution {
+  double min = 0, q05 = 0, q25 = 0, median = 0, q75 = 0, q95 = 0, max = 0, iqm = 0;
+};
+
 struct EpisodeScores {
   std::vector<double> returns;
   std::vector<int> lengths;
@@ -20,6 +27,9 @@ struct EpisodeScores {
   double mean() const;
   double std() const;  // population standard deviation (0 for fewer than 2 episodes)
   double lap_rate() const;
+  ScoreDistribution distribution() const;  // all zero for no episodes
+  // The k lowest-scoring episodes (fewer if there are fewer), lowest first; ties in seed order.
+  std::vector<std::size_t> worst(std::size_t k) const;
 };
 
 // act(obs, action): the action (spec().action_dim floats, or one holding a discrete index).
@@ -31,9 +41,19 @@ struct EpisodeObserver {
 };
 
 // The scores as the eval commands print them: {checkpoint, env, continuous, episodes, first_seed,
-// policy, mean, std, lap_finished_rate, returns, lengths}, as indented JSON.
+// policy, mean, std, lap_finished_rate, returns, lengths, distribution {min, q05, q25, median, q75,
+// q95, max, iqm}, worst [{seed, return, length, lap_finished}, the 5 lowest, lowest first]}, as
+// indented JSON.
 std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, const std::string& env, bool continuous,
                         std::uint64_t first_seed, const std::string& policy);
+
+// One line for a terminal: mean +- std over n episodes, median, IQM, the worst episode's return and
+// track, and with `laps` the lap-finished rate.
+std::string scores_summary(const EpisodeScores& s, bool laps);
+
+// Throws unless `replay` (one episode) scored exactly what episode i of `all` did: a deterministic
+// policy re-played on the same track must drive the same episode.
+void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& replay);
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,
                             const EpisodeObserver& observer = {});

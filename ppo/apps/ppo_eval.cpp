@@ -1,6 +1,6 @@
 // ppo-eval: the deterministic policy of a run on held-out tracks, true reward, as JSON.
-//   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--out eval.json]
-//            [--stochastic [--sample-seed S]] [--beta-action mean|mode]
+//   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
+//            [--out eval.json] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
 #include <fstream>
 #include <iostream>
 
@@ -27,13 +27,14 @@ std::string policy_label(const PpoConfig& cfg, bool stochastic) {
 int main(int argc, char** argv) {
   kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
   CLI::App app{"ppo-eval: evaluate a trained run on held-out tracks"};
-  std::string dir, video, out;
+  std::string dir, video, worst_video, out;
   int episodes = 100;
   std::uint64_t seed = 2'000'000'000ull;  // disjoint from training (seed*1000+...) and periodic eval (1e9+k)
   app.add_option("--checkpoint", dir, "run directory (holds config.yaml and model.bin)")->required();
   app.add_option("--episodes", episodes, "episodes (tracks BASE, BASE+1, ...)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "first track seed");
   app.add_option("--video", video, "record the first episode (.mp4 or .gif)");
+  app.add_option("--worst-video", worst_video, "record the lowest-scoring episode, re-played on its track (.mp4 or .gif)");
   app.add_option("--out", out, "also write the JSON here");
   bool stochastic = false;
   std::uint64_t sample_seed = 0;
@@ -43,6 +44,11 @@ int main(int argc, char** argv) {
   app.add_option("--beta-action", beta_action, "a Beta policy's deterministic action, instead of the run's beta_action")
       ->check(CLI::IsMember({"mean", "mode"}));
   CLI11_PARSE(app, argc, argv);
+  if (stochastic && !worst_video.empty()) {
+    std::cerr << "ppo-eval: --worst-video re-plays one track, which only the deterministic policy drives the same way "
+                 "(the sampling policy's noise on a track depends on the tracks before it); drop --stochastic or --worst-video\n";
+    return 2;
+  }
   try {
     PpoConfig cfg = load_run_config(dir);
     if (!beta_action.empty()) cfg.beta_action = beta_action;
@@ -51,9 +57,13 @@ int main(int argc, char** argv) {
     const std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, policy_label(cfg, stochastic));
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
-    std::cerr << fmt::format("ppo-eval: {:.2f} +- {:.2f} over {} episodes", r.mean(), r.std(), r.returns.size());
-    if (cfg.env == "carracing") std::cerr << fmt::format(", lap finished {:.0f}%", 100 * r.lap_rate());
-    std::cerr << "\n";
+    std::cerr << "ppo-eval: " << kerb::env::scores_summary(r, cfg.env == "carracing") << "\n";
+    if (!worst_video.empty()) {
+      const std::size_t w = r.worst(1).front();
+      const EvalResult again = evaluate(*policy.model, cfg, 1, r.seeds[w], worst_video, false, 0, policy.norm.get());
+      kerb::env::check_replay(r, w, again);
+      std::cerr << fmt::format("ppo-eval: the worst episode (track {}, {:.1f}) is in {}\n", r.seeds[w], r.returns[w], worst_video);
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "ppo-eval: " << e.what() << "\n";

@@ -173,6 +173,9 @@ TEST(Training, HopperLearnsAndResumesBitForBit) {
   EXPECT_NEAR(e.mean(), means.back(), 1e-3);
   const EvalResult raw = evaluate(*p.model, c, c.eval_episodes, c.eval_seed);
   EXPECT_NE(raw.mean(), e.mean()) << "the normaliser made no difference";
+  // ppo-eval --worst-video re-plays the lowest-scoring episode alone on its track: the same episode.
+  const std::size_t w = e.worst(1).front();
+  EXPECT_NO_THROW(kerb::env::check_replay(e, w, evaluate(*p.model, c, 1, e.seeds[w], "", false, 0, p.norm.get())));
 
   // model.bin cut inside the normaliser is refused, naming the file.
   const std::string m = read(a / "model.bin");
