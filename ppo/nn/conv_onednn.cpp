@@ -61,7 +61,8 @@ struct SpaceToDepth {
   int s, hp, wp;
   std::size_t size() const { return static_cast<std::size_t>(in.c) * s * s * hp * wp; }
 
-  // Calls f(pixel row of sample j, channel c, input row y (< hp*s), its first float in the blocked tensor).
+  // Calls f(index of an input row, where its first run of s pixels goes in the packed tensor) for
+  // rows y < hp*s of every channel of every sample.
   template <class F>
   void for_each_row(int n, F&& f) const {
     const int blocks = in.c * s * s / 16;
@@ -93,7 +94,8 @@ struct SpaceToDepth {
     });
   }
   // The stride as a compile-time constant (a divisor of 16 above 1): runs of s floats are then
-  // copied inline instead of by one memmove call each (7 ms against 2 for conv1 at batch 128).
+  // copied inline instead of by one memmove call each (conv1's backward at batch 128: 12.1 ms
+  // against 15.6 with the calls).
   template <class F>
   void with_stride(F&& f) const {
     switch (s) {
