@@ -8,4 +8,4 @@ target_link_libraries(kerb_dqn PUBLIC kerb_nn kerb_optim kerb_env kerb_util PRIV
 add_executable(dqn-train apps/dqn_train.cpp)
 target_link_libraries(dqn-train PRIVATE kerb_dqn kerb_flags CLI11::CLI11 fmt::fmt)
 add_executable(dqn-eval apps/dqn_eval.cpp)
-target_link_libraries(dqn-eval PRIVATE kerb_dqn kerb_flags CLI11::CLI11 fmt::fmt)
+target_link_libraries(dqn-eval PRIVATE kerb_dqn kerb_flags CLI11::CLI11)

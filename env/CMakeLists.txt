@@ -32,7 +32,7 @@ target_include_directories(kerb_env PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_env
   PUBLIC kerb_util box2d::box2d opencv_core Threads::Threads OpenMP::OpenMP_CXX mujoco::mujoco
-  PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json OSMesa::OSMesa fmt::fmt)
+  PRIVATE kerb_flags opencv_imgproc opencv_imgcodecs opencv_videoio GIF::GIF nlohmann_json::nlohmann_json OSMesa::OSMesa)
 # Where the data files live (env/core/data_dir.h): the source tree, for build-tree binaries, and the
 # install prefix's share/kerb, for installed ones.
 target_compile_definitions(kerb_env PRIVATE KERB_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"

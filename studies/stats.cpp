@@ -6,6 +6,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "util/order_stats.h"
+
 namespace kerb::studies {
 namespace {
 
@@ -14,18 +16,10 @@ void check_options(const BootstrapOptions& o) {
   if (!(o.confidence > 0 && o.confidence < 1)) throw std::invalid_argument("bootstrap: 'confidence' must be in (0, 1)");
 }
 
-// Percentile interval of sorted bootstrap replicates (linear interpolation, as numpy's default).
-double percentile(const std::vector<double>& sorted, double q) {
-  const double pos = q * double(sorted.size() - 1);
-  const std::size_t i = std::size_t(std::floor(pos));
-  const std::size_t j = std::min(i + 1, sorted.size() - 1);
-  return sorted[i] + (pos - double(i)) * (sorted[j] - sorted[i]);
-}
-
 Interval from_replicates(double point, std::vector<double> reps, double confidence) {
   std::sort(reps.begin(), reps.end());
   const double a = (1 - confidence) / 2;
-  return {point, percentile(reps, a), percentile(reps, 1 - a)};
+  return {point, util::quantile_of_sorted(reps, a), util::quantile_of_sorted(reps, 1 - a)};
 }
 
 void resample(const std::vector<double>& x, std::vector<double>& out, std::mt19937_64& rng) {
@@ -44,8 +38,7 @@ double mean(const std::vector<double>& x) {
 double iqm(std::vector<double> x) {
   if (x.empty()) throw std::invalid_argument("iqm of no values");
   std::sort(x.begin(), x.end());
-  const std::size_t cut = x.size() / 4;
-  return std::accumulate(x.begin() + cut, x.end() - cut, 0.0) / double(x.size() - 2 * cut);
+  return util::iqm_of_sorted(x);
 }
 
 Interval bootstrap_ci(const std::vector<double>& x, const Statistic& stat, const BootstrapOptions& opt) {

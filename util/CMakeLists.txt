@@ -1,5 +1,5 @@
 # kerb_util: what every part of Kerb uses and none owns: atomic file writes and gzipped reads, the
-# config key registry, the learners' subnormal mode, the run directory's shared files and progress line, the CSV table, checksums and the checksummed binary reader/writer, line and bar plots, and the
+# config key registry, the learners' subnormal mode, the run directory's shared files and progress line, the CSV table, order statistics (quantiles, IQM), checksums and the checksummed binary reader/writer, line and bar plots, and the
 # provenance (commit, library versions) written beside every result. At the bottom of the graph:
 # it depends on no other Kerb library.
 add_library(kerb_util file_io.cpp csv_table.cpp binary_io.cpp plot.cpp provenance.cpp config_registry.cpp

@@ -5,7 +5,6 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "dqn/evaluate.h"
 #include "dqn/trainer.h"
@@ -35,11 +34,11 @@ int main(int argc, char** argv) {
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << "dqn-eval: " << kerb::env::scores_summary(r, true) << "\n";
-    if (!worst_video.empty()) {
-      const std::size_t w = r.worst(1).front();
-      kerb::env::check_replay(r, w, evaluate(*q, cfg, 1, r.seeds[w], worst_video));
-      std::cerr << fmt::format("dqn-eval: the worst episode (track {}, {:.1f}) is in {}\n", r.seeds[w], r.returns[w], worst_video);
-    }
+    if (!worst_video.empty())
+      std::cerr << "dqn-eval: "
+                << kerb::env::record_worst(r, worst_video,
+                                           [&](std::uint64_t track, const std::string& v) { return evaluate(*q, cfg, 1, track, v); })
+                << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "dqn-eval: " << e.what() << "\n";

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "util/order_stats.h"
 #include "util/subnormals.h"
 
 namespace kerb::env {
@@ -35,17 +36,9 @@ ScoreDistribution EpisodeScores::distribution() const {
   if (returns.empty()) return d;
   std::vector<double> x = returns;
   std::sort(x.begin(), x.end());
-  const auto q = [&](double p) {
-    const double at = p * static_cast<double>(x.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(at));
-    const std::size_t hi = std::min(lo + 1, x.size() - 1);
-    return x[lo] + (at - static_cast<double>(lo)) * (x[hi] - x[lo]);
-  };
+  const auto q = [&](double p) { return util::quantile_of_sorted(x, p); };
   d.min = x.front(), d.q05 = q(0.05), d.q25 = q(0.25), d.median = q(0.5), d.q75 = q(0.75), d.q95 = q(0.95), d.max = x.back();
-  const std::size_t cut = x.size() / 4;
-  double s = 0;
-  for (std::size_t i = cut; i < x.size() - cut; ++i) s += x[i];
-  d.iqm = s / static_cast<double>(x.size() - 2 * cut);
+  d.iqm = util::iqm_of_sorted(x);
   return d;
 }
 
@@ -77,10 +70,10 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
   j["worst"] = nlohmann::ordered_json::array();
   for (std::size_t i : s.worst(5)) {
     nlohmann::ordered_json w;
-    w["seed"] = i < s.seeds.size() ? s.seeds[i] : first_seed + i;
+    w["seed"] = s.seeds[i];
     w["return"] = s.returns[i];
-    w["length"] = i < s.lengths.size() ? s.lengths[i] : 0;
-    w["lap_finished"] = i < s.lap_finished.size() && s.lap_finished[i];
+    w["length"] = s.lengths[i];
+    w["lap_finished"] = s.lap_finished[i];
     j["worst"].push_back(w);
   }
   return j.dump(2) + "\n";
@@ -102,6 +95,13 @@ void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& 
     throw std::runtime_error(fmt::format("the episode re-played on track {} for its video scored {} in {} steps, not {} in {}",
                                          all.seeds[i], replay.returns.empty() ? 0.0 : replay.returns[0],
                                          replay.lengths.empty() ? 0 : replay.lengths[0], all.returns[i], all.lengths[i]));
+}
+
+std::string record_worst(const EpisodeScores& all, const std::string& video,
+                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& video)>& play) {
+  const std::size_t w = all.worst(1).at(0);
+  check_replay(all, w, play(all.seeds[w], video));
+  return fmt::format("the worst episode (track {}, {:.1f}) is in {}", all.seeds[w], all.returns[w], video);
 }
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,

@@ -19,6 +19,7 @@ struct ScoreDistribution {
   double min = 0, q05 = 0, q25 = 0, median = 0, q75 = 0, q95 = 0, max = 0, iqm = 0;
 };
 
+// One entry per episode in each vector, in the order played.
 struct EpisodeScores {
   std::vector<double> returns;
   std::vector<int> lengths;
@@ -54,6 +55,12 @@ std::string scores_summary(const EpisodeScores& s, bool laps);
 // Throws unless `replay` (one episode) scored exactly what episode i of `all` did: a deterministic
 // policy re-played on the same track must drive the same episode.
 void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& replay);
+
+// The eval commands' --worst-video: re-plays the lowest-scoring episode of `all` with
+// play(its track seed, video), which records it, checks it is the same episode (check_replay) and
+// returns a line saying where it is.
+std::string record_worst(const EpisodeScores& all, const std::string& video,
+                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& video)>& play);
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,
                             const EpisodeObserver& observer = {});

@@ -5,7 +5,6 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "util/file_io.h"
 #include "ppo/actor_critic.h"
@@ -58,12 +57,12 @@ int main(int argc, char** argv) {
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << "ppo-eval: " << kerb::env::scores_summary(r, cfg.env == "carracing") << "\n";
-    if (!worst_video.empty()) {
-      const std::size_t w = r.worst(1).front();
-      const EvalResult again = evaluate(*policy.model, cfg, 1, r.seeds[w], worst_video, false, 0, policy.norm.get());
-      kerb::env::check_replay(r, w, again);
-      std::cerr << fmt::format("ppo-eval: the worst episode (track {}, {:.1f}) is in {}\n", r.seeds[w], r.returns[w], worst_video);
-    }
+    if (!worst_video.empty())
+      std::cerr << "ppo-eval: "
+                << kerb::env::record_worst(r, worst_video, [&](std::uint64_t track, const std::string& v) {
+                     return evaluate(*policy.model, cfg, 1, track, v, false, 0, policy.norm.get());
+                   })
+                << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "ppo-eval: " << e.what() << "\n";
