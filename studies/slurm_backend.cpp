@@ -201,6 +201,10 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
                      spec.name, spec.configs.size(), spec.seeds.size(), spec.runs.size(), done_before, name,
                      spec.workers, spec.threads, spec.out);
 
+  // The runs Slurm held at the last poll. A submitted run joins at once: a task can start and end
+  // between two polls, and its end must still be read.
+  std::set<std::string> was_active;
+
   // Submits every run that is not finished, not in Slurm and not out of attempts; with
   // failures_only, only runs whose last attempt failed (a cancelled run waits for a rerun).
   auto submit = [&](bool failures_only) -> std::size_t {
@@ -250,6 +254,7 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
       auto& r = m.runs[todo[i]->id];
       r.status = RunStatus::kPending;
       r.message = fmt::format("slurm {}_{}", job, i);
+      was_active.insert(todo[i]->id);
     }
     save();
     log << fmt::format("study: submitted job array {} ({} tasks, {} at a time)\n", job, todo.size(), spec.workers);
@@ -273,7 +278,6 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
   std::signal(SIGTERM, [](int) { g_stop = 1; });
   const auto t0 = Clock::now();
   auto last_progress = t0;
-  std::set<std::string> was_active;
   for (const auto& [id, t] : active_runs(spec)) was_active.insert(id);
   std::map<std::string, Clock::time_point> delayed;  // requeued tasks Slurm holds back, since when
   const long total_steps = long(spec.runs.size()) * spec.budget;
