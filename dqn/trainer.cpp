@@ -1,6 +1,5 @@
 #include "dqn/trainer.h"
 
-#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include "dqn/replay.h"
 #include "env/core/vector_env.h"
 #include "util/binary_io.h"
+#include "ppo/nn/threads.h"
 #include "util/eigen.h"
 #include "util/file_io.h"
 #include "util/run_files.h"
@@ -79,8 +79,7 @@ struct Trainer::Impl {
   Impl(DqnConfig cf, std::string d, RunInfo i) : cfg(std::move(cf)), dir(std::move(d)), info(std::move(i)) {}
 
   void build() {
-    Eigen::setNbThreads(cfg.threads);
-    omp_set_num_threads(cfg.threads);
+    nn::set_compute_threads(cfg.threads);
     const DqnConfig& cf = cfg;
     venv = std::make_unique<env::VectorEnv>(
         cfg.num_envs, [cf](int) { return make_env(cf, false); }, cfg.threads);

@@ -1,5 +1,5 @@
 # kerb_nn: layers and networks on Eigen with hand-written backward passes.
-add_library(kerb_nn nn/layers.cpp nn/conv_onednn.cpp nn/sequential.cpp nn/weights.cpp)
+add_library(kerb_nn nn/layers.cpp nn/conv_onednn.cpp nn/sequential.cpp nn/threads.cpp nn/weights.cpp)
 target_include_directories(kerb_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_nn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX kerb_util PRIVATE kerb_flags)

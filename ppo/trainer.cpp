@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ppo/nn/threads.h"
 #include "util/eigen.h"
 #include <omp.h>
 #include <fmt/format.h>
@@ -72,8 +73,7 @@ struct Trainer::Impl {
   RunState state() { return {cfg, counters, rng, recent, *collector, *model, *opt}; }
 
   void build() {
-    Eigen::setNbThreads(cfg.threads);
-    omp_set_num_threads(cfg.threads);
+    nn::set_compute_threads(cfg.threads);
     collector = std::make_unique<RolloutCollector>(cfg);
     const env::EnvSpec& spec = collector->spec();
     if (cfg.env == "carracing" && spec.discrete() == cfg.continuous) throw std::logic_error("spec mismatch");

@@ -1,7 +1,7 @@
 // dqn-eval: the greedy policy of a DQN run on held-out tracks, true reward, as JSON (ppo-eval's
 // fields, on the same default tracks).
 //   dqn-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
-//            [--out eval.json]
+//            [--out eval.json] [--threads N]
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +10,7 @@
 #include "dqn/trainer.h"
 #include "util/file_io.h"
 #include "util/subnormals.h"
+#include "ppo/nn/threads.h"
 
 using namespace kerb::dqn;
 
@@ -25,7 +26,13 @@ int main(int argc, char** argv) {
   app.add_option("--video", video, "record the first episode (.mp4 or .gif)");
   app.add_option("--worst-video", worst_video, "record the lowest-scoring episode, re-played on its track (.mp4 or .gif)");
   app.add_option("--out", out, "also write the JSON here");
+  int threads = 1;
+  app.add_option("--threads", threads,
+                 "compute threads (one env at batch 1 gains little from more; several evaluations side by side "
+                 "want one each)")
+      ->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
+  kerb::nn::set_compute_threads(threads);
   try {
     const DqnConfig cfg = load_run_config(dir);
     const auto q = load_network(dir, cfg);

@@ -1,6 +1,6 @@
 // ppo-eval: the deterministic policy of a run on held-out tracks, true reward, as JSON.
 //   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
-//            [--out eval.json] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
+//            [--out eval.json] [--threads N] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
 #include <fstream>
 #include <iostream>
 
@@ -11,6 +11,7 @@
 #include "ppo/evaluate.h"
 #include "ppo/trainer.h"
 #include "util/subnormals.h"
+#include "ppo/nn/threads.h"
 
 using namespace kerb::ppo;
 
@@ -42,7 +43,13 @@ int main(int argc, char** argv) {
   std::string beta_action;
   app.add_option("--beta-action", beta_action, "a Beta policy's deterministic action, instead of the run's beta_action")
       ->check(CLI::IsMember({"mean", "mode"}));
+  int threads = 1;
+  app.add_option("--threads", threads,
+                 "compute threads (one env at batch 1 gains little from more; several evaluations side by side "
+                 "want one each)")
+      ->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
+  kerb::nn::set_compute_threads(threads);
   if (stochastic && !worst_video.empty()) {
     std::cerr << "ppo-eval: --worst-video re-plays one track, which only the deterministic policy drives the same way "
                  "(the sampling policy's noise on a track depends on the tracks before it); drop --stochastic or --worst-video\n";

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include "ppo/nn/threads.h"
 #include "util/eigen.h"
-#include <omp.h>
 #include <fmt/format.h>
 
 #include "optim/adam.h"
@@ -174,8 +174,7 @@ int main(int argc, char** argv) {
   app.add_option("--hidden", hidden, "--layers: the linear layer's width (ppo-train's hidden)")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  Eigen::setNbThreads(threads);
-  omp_set_num_threads(threads);
+  nn::set_compute_threads(threads);
 
   GemmBaseline g;
   const double t_gemm = median_seconds([&] { g.run(); }, reps);
