@@ -33,6 +33,9 @@ struct PpoConfig {
   // training aids (off by default; never in evaluation scores)
   int no_progress_steps = 0;
   double grass_penalty = 0;
+  // carracing: an input channel holding the agent steps since the last new tile, saturating at
+  // this count (env::AgentObs; 0 off). An input, so evaluation sees it too.
+  int progress_plane = 0;
   // PPO
   int rollout_steps = 128;  // per env
   int epochs = 4;

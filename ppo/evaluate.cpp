@@ -39,7 +39,9 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
     aids.no_progress_steps = cfg.no_progress_steps;
     aids.grass_penalty = cfg.grass_penalty;
   }
-  return std::make_unique<env::CarRacingEnv>(p, aids);
+  env::AgentObs extra;
+  extra.progress_plane = cfg.progress_plane;
+  return std::make_unique<env::CarRacingEnv>(p, aids, extra);
 }
 
 Policy make_policy(const PpoConfig& cfg) {

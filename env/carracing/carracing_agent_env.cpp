@@ -7,15 +7,18 @@
 
 namespace kerb::env {
 
-CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids) : cfg_(pipeline), aids_(aids) {
+CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids, AgentObs extra)
+    : cfg_(pipeline), aids_(aids), extra_(extra) {
   if (cfg_.as_float) throw std::invalid_argument("CarRacingEnv keeps observations as uint8; set as_float = false");
+  if (extra_.progress_plane < 0)
+    throw std::invalid_argument("progress_plane must be >= 0 (agent steps at which the plane saturates; 0 off)");
   // The pipeline always runs the continuous CarRacing: step() maps a discrete action to its exact
   // continuous equivalent itself (as Gymnasium's discrete mode does inside its step).
   PipelineConfig inner = cfg_;
   inner.car.continuous = true;
   pipe_ = make_carracing_pipeline(inner, &base_);
   spec_.name = cfg_.car.continuous ? "carracing" : "carracing-discrete";
-  spec_.obs_shape = {std::max(1, cfg_.stack), GrayResize::kSize, GrayResize::kSize};
+  spec_.obs_shape = {std::max(1, cfg_.stack) + (extra_.progress_plane > 0), GrayResize::kSize, GrayResize::kSize};
   spec_.obs_type = ObsType::kU8;
   if (cfg_.car.continuous) {
     spec_.action_dim = 3;
@@ -30,7 +33,14 @@ CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids) : cfg_(pi
 
 void CarRacingEnv::write_obs(void* obs) const {
   const cv::Mat& f = pipe_->frame();
-  std::memcpy(obs, f.data, spec_.obs_bytes());
+  const std::size_t plane = static_cast<std::size_t>(GrayResize::kSize) * GrayResize::kSize;
+  const std::size_t frames = spec_.obs_bytes() - (extra_.progress_plane > 0 ? plane : 0);
+  std::memcpy(obs, f.data, frames);
+  if (extra_.progress_plane > 0) {
+    const int k = extra_.progress_plane;
+    const auto v = static_cast<std::uint8_t>((255 * std::min(steps_since_tile_, k) + k / 2) / k);
+    std::memset(static_cast<std::uint8_t*>(obs) + frames, v, plane);
+  }
 }
 
 void CarRacingEnv::reset_episode(std::optional<std::uint64_t> seed, void* obs) {
@@ -55,13 +65,10 @@ EnvStep CarRacingEnv::step_episode(const float* action, void* obs) {
   s.terminated = r.terminated;
   s.truncated = r.truncated;
   s.tiles_visited = r.info.tiles_visited;
+  steps_since_tile_ = r.info.tiles_visited > last_tiles_ ? 0 : steps_since_tile_ + 1;
   double learner = r.reward;
   if (aids_.any()) {
-    if (r.info.tiles_visited > last_tiles_) {
-      steps_since_tile_ = 0;
-    } else if (++steps_since_tile_ >= aids_.no_progress_steps && aids_.no_progress_steps > 0) {
-      s.truncated = true;
-    }
+    if (aids_.no_progress_steps > 0 && steps_since_tile_ >= aids_.no_progress_steps) s.truncated = true;
     if (r.info.on_grass) learner -= aids_.grass_penalty;
     learner *= aids_.reward_scale;
     if (aids_.reward_clip > 0) learner = std::clamp(learner, -aids_.reward_clip, aids_.reward_clip);

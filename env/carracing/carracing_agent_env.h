@@ -18,9 +18,18 @@ struct TrainingAids {
   bool any() const { return no_progress_steps > 0 || grass_penalty != 0 || reward_clip > 0 || reward_scale != 1; }
 };
 
+// What the agent sees beside the frames. progress_plane > 0 appends one 84x84 channel, uniform,
+// holding the agent steps since the last new tile, n, as round(255 * min(n, progress_plane) /
+// progress_plane): a car that spun round and drives the lap backwards, or circles on the grass,
+// looks like one driving well in any single frame, but its reward has stopped. Part of the
+// policy's input, so evaluation sees it too (unlike TrainingAids).
+struct AgentObs {
+  int progress_plane = 0;  // saturation, in agent steps; 0 = off
+};
+
 class CarRacingEnv final : public Env {
  public:
-  explicit CarRacingEnv(PipelineConfig pipeline = {}, TrainingAids aids = {});
+  explicit CarRacingEnv(PipelineConfig pipeline = {}, TrainingAids aids = {}, AgentObs extra = {});
   const EnvSpec& spec() const override { return spec_; }
   FrameEnv& pipeline() { return *pipe_; }
   CarRacing& car_racing() { return *base_; }
@@ -32,6 +41,7 @@ class CarRacingEnv final : public Env {
   void write_obs(void* obs) const;
   PipelineConfig cfg_;
   TrainingAids aids_;
+  AgentObs extra_;
   EnvSpec spec_;
   std::unique_ptr<FrameEnv> pipe_;
   CarRacing* base_ = nullptr;

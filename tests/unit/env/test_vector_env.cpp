@@ -68,29 +68,35 @@ TEST(VectorEnv, AutoResetKeepsTheFinalObservationAndStatistics) {
   EXPECT_EQ(v.episode_seed(1), 3u);
 }
 
+// With the progress plane too: its count is the replayed episode's, not stored.
 TEST(VectorEnv, SaveLoadRebuildsTheExactStateByReplay) {
-  auto make = [](int) { return std::make_unique<CarRacingEnv>(); };
-  VectorEnv a(2, make, 2), b(2, make, 1);
-  a.reset(5);
-  std::vector<float> act(6);
-  auto actions = [&](int t) {
-    for (int i = 0; i < 2; ++i) act[3 * i] = 0.4f * std::sin(0.3f * t + i), act[3 * i + 1] = 0.7f, act[3 * i + 2] = 0;
-    return act.data();
-  };
-  for (int t = 0; t < 30; ++t) a.step(actions(t));
-  std::stringstream ss;
-  a.save_state(ss);
-  b.load_state(ss);
-  const std::size_t ob = a.spec().obs_bytes();
-  EXPECT_EQ(std::memcmp(a.obs(), b.obs(), 2 * ob), 0);
-  for (int t = 30; t < 60; ++t) {
-    a.step(actions(t));
-    b.step(actions(t));
-    ASSERT_EQ(std::memcmp(a.obs(), b.obs(), 2 * ob), 0) << "step " << t;
-    ASSERT_EQ(a.results()[0].reward, b.results()[0].reward);
+  for (const int plane : {0, 30}) {
+    SCOPED_TRACE("progress_plane " + std::to_string(plane));
+    auto make = [plane](int) {
+      return std::make_unique<CarRacingEnv>(PipelineConfig{}, TrainingAids{}, AgentObs{plane});
+    };
+    VectorEnv a(2, make, 2), b(2, make, 1);
+    a.reset(5);
+    std::vector<float> act(6);
+    auto actions = [&](int t) {
+      for (int i = 0; i < 2; ++i) act[3 * i] = 0.4f * std::sin(0.3f * t + i), act[3 * i + 1] = 0.7f, act[3 * i + 2] = 0;
+      return act.data();
+    };
+    for (int t = 0; t < 30; ++t) a.step(actions(t));
+    std::stringstream ss;
+    a.save_state(ss);
+    b.load_state(ss);
+    const std::size_t ob = a.spec().obs_bytes();
+    EXPECT_EQ(std::memcmp(a.obs(), b.obs(), 2 * ob), 0);
+    for (int t = 30; t < 60; ++t) {
+      a.step(actions(t));
+      b.step(actions(t));
+      ASSERT_EQ(std::memcmp(a.obs(), b.obs(), 2 * ob), 0) << "step " << t;
+      ASSERT_EQ(a.results()[0].reward, b.results()[0].reward);
+    }
+    std::stringstream bad("xx");
+    EXPECT_THROW(b.load_state(bad), std::runtime_error);
   }
-  std::stringstream bad("xx");
-  EXPECT_THROW(b.load_state(bad), std::runtime_error);
 }
 
 TEST(VectorEnv, ErrorsInWorkersReachTheCaller) {

@@ -1,5 +1,6 @@
 // The observation pipeline, one wrapper at a time, and the whole of it.
 #include <cmath>
+#include <cstring>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -155,6 +156,49 @@ TEST(CarRacingEnv, TrainingAidsChangeOnlyTheLearnersReward) {
   EXPECT_EQ(steps, 11);
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(p.episode_done);
+}
+
+// The progress plane: a fifth channel, uniform, the steps since the last new tile scaled to
+// 0..255 and saturating; the four frames are the plain env's, byte for byte.
+TEST(CarRacingEnv, ProgressPlaneCountsTheStepsSinceTheLastNewTile) {
+  AgentObs extra;
+  extra.progress_plane = 5;
+  CarRacingEnv env({}, {}, extra), plain;
+  EXPECT_EQ(env.spec().obs_shape, (std::vector<int>{5, 84, 84}));
+  const std::size_t frames = plain.spec().obs_bytes(), plane = 84 * 84;
+  ASSERT_EQ(env.spec().obs_bytes(), frames + plane);
+  std::vector<std::uint8_t> o(env.spec().obs_bytes()), p(frames);
+  auto plane_value = [&]() -> int {
+    for (std::size_t i = 1; i < plane; ++i)
+      if (o[frames + i] != o[frames]) return -1;  // not uniform
+    return o[frames];
+  };
+  env.reset(0, o.data());
+  plain.reset(0, p.data());
+  EXPECT_EQ(std::memcmp(o.data(), p.data(), frames), 0);
+  EXPECT_EQ(plane_value(), 0);
+  // Standing still: the first step reports tiles 0 and 1 as new (the reset-step quirk), then none.
+  const float still[3] = {0, 0, 0};
+  const int expected[] = {0, 51, 102, 153, 204, 255, 255, 255};
+  for (int t = 0; t < 8; ++t) {
+    env.step(still, o.data());
+    plain.step(still, p.data());
+    ASSERT_EQ(std::memcmp(o.data(), p.data(), frames), 0) << t;
+    ASSERT_EQ(plane_value(), expected[t]) << t;
+  }
+  // Full gas: the step that reaches a new tile clears the count.
+  const float gas[3] = {0, 1, 0};
+  int tiles = -1, cleared_at = -1;
+  for (int t = 0; t < 40 && cleared_at < 0; ++t) {
+    const EnvStep r = env.step(gas, o.data());
+    if (tiles >= 0 && r.tiles_visited > tiles) cleared_at = t;
+    tiles = r.tiles_visited;
+    if (cleared_at < 0) ASSERT_GT(plane_value(), 0) << t;
+  }
+  ASSERT_GE(cleared_at, 0) << "no new tile under full gas";
+  EXPECT_EQ(plane_value(), 0);
+  extra.progress_plane = -1;
+  EXPECT_THROW(CarRacingEnv({}, {}, extra), std::invalid_argument);
 }
 
 // The discrete agent env steps the 5 actions as their continuous equivalents: gas (3) is

@@ -54,6 +54,12 @@ TEST(Config, ErrorsNameTheKeyOrLine) {
   c = defaults_for("pendulum");
   c.friction_change_every = 1000;
   EXPECT_NE(error_of([&] { validate(c); }).find("are for the MuJoCo tasks, not pendulum"), std::string::npos);
+  c = defaults_for("hopper");
+  c.progress_plane = 20;
+  EXPECT_NE(error_of([&] { validate(c); }).find("'progress_plane' is for carracing, not hopper"), std::string::npos);
+  c = defaults_for("carracing");
+  c.progress_plane = -1;
+  EXPECT_NE(error_of([&] { validate(c); }).find("'progress_plane' must be in [0, 100000]"), std::string::npos);
   EXPECT_EQ(error_of([&] { validate(defaults_for("carracing")); }), "no error");
   EXPECT_EQ(error_of([&] { validate(defaults_for("pendulum")); }), "no error");
 }
