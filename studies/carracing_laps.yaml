@@ -1,0 +1,29 @@
+# What makes the main job finish its laps. Of the evaluation episodes of the 2M runs, 78-85% drive
+# all 1000 frames with a median score of ~865, i.e. ~96% of the tiles visited when time runs out:
+# the car is too slow to close the lap. Each config changes one thing against `ppo-train
+# --continuous`'s defaults (the `gaussian` config), two seeds each, all made by one binary. Run:
+# study run carracing_laps (two runs side by side on one core each, ~55 min per pair on a 2-core
+# Xeon VM), then score each run's model.bin on the 100 held-out tracks with ppo-eval --episodes 100.
+name: carracing_laps
+out: results/carracing_laps
+description: >-
+  PPO on CarRacing-v3 (continuous, pixels) with Kerb's defaults (Gaussian policy, half-width Nature
+  CNN, 8 envs x 128 steps, lr 2.5e-4 annealed linearly to 0 over 2M agent steps), one change per
+  config. Scores are deterministic-policy returns on 10 held-out tracks every 100K steps.
+base:
+  env: carracing
+  continuous: true
+configs:
+  - {name: gaussian}
+  # gamma 0.995: the worst tracks are lost to a spin or an overshot corner after which the car
+  # never recovers (it drives the lap backwards or circles on the grass), so a crash costs every
+  # tile that was left; a longer horizon weighs that cost more against the speed that risks it.
+  - {name: gamma_0.995, gamma: 0.995}
+seeds: 2
+budget: 2000000
+eval: {every: 100000, episodes: 10}
+workers: 2
+threads: 1
+collapse: {smooth: 3, final_window: 4, threshold: 300, delta: 0.3, floor: 0}
+bootstrap: {reps: 20000, confidence: 0.95, seed: 0}
+baseline: gaussian
