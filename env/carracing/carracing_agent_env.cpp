@@ -5,7 +5,19 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <box2d/box2d.h>
+
+#include "env/carracing/car_dynamics.h"
+#include "env/carracing/car_racing.h"
+#include "env/carracing/track.h"
+
 namespace kerb::env {
+
+namespace {
+// Slower than this against the lap (world units per second; full speed is ~100) is a car turning
+// or sliding, not driving backwards.
+constexpr double kWrongWaySpeed = 3.0;
+}  // namespace
 
 CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids, AgentObs extra)
     : cfg_(pipeline), aids_(aids), extra_(extra) {
@@ -65,6 +77,12 @@ EnvStep CarRacingEnv::step_episode(const float* action, void* obs) {
   s.terminated = r.terminated;
   s.truncated = r.truncated;
   s.tiles_visited = r.info.tiles_visited;
+  s.off_road = r.info.on_grass;
+  if (!s.off_road) {
+    const b2Body* hull = base_->car().hull();
+    const b2Vec2 p = hull->GetPosition(), v = hull->GetLinearVelocity();
+    s.wrong_way = along_track_speed(base_->track(), p.x, p.y, v.x, v.y) < -kWrongWaySpeed;
+  }
   steps_since_tile_ = r.info.tiles_visited > last_tiles_ ? 0 : steps_since_tile_ + 1;
   double learner = r.reward;
   if (aids_.any()) {

@@ -1,5 +1,7 @@
 #include "env/carracing/track.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -240,6 +242,22 @@ Track load_track_file(const std::string& path) { return track_from_json(util::re
 
 void save_track_file(const Track& t, const std::string& path, std::int64_t seed) {
   util::write_file_atomic(path, track_to_json(t, seed) + "\n");
+}
+
+double along_track_speed(const Track& track, double x, double y, double vx, double vy) {
+  const std::size_t n = track.size();
+  if (n < 2) return 0;
+  double best = INFINITY, along = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const TrackPoint& a = track.points[i];
+    const TrackPoint& b = track.points[(i + 1) % n];
+    const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+    if (len2 == 0) continue;
+    const double t = std::clamp(((x - a.x) * dx + (y - a.y) * dy) / len2, 0.0, 1.0);
+    const double ex = a.x + t * dx - x, ey = a.y + t * dy - y, d2 = ex * ex + ey * ey;
+    if (d2 < best) best = d2, along = (vx * dx + vy * dy) / std::sqrt(len2);
+  }
+  return along;
 }
 
 }  // namespace kerb::env

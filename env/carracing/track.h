@@ -31,6 +31,10 @@ struct Track {
   std::size_t size() const { return points.size(); }
 };
 
+// The velocity (vx, vy) of a body at (x, y) resolved along the lap's direction of travel at the
+// nearest segment of the centre line: negative when it drives the lap backwards.
+double along_track_speed(const Track& track, double x, double y, double vx, double vy);
+
 // Draws checkpoints from rng until a closed lap comes out (Gymnasium's retry loop).
 Track generate_track(NumpyRng& rng);
 // One attempt; false when the walk did not give a closed lap (rng has still advanced 24 draws).

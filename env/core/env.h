@@ -48,6 +48,8 @@ struct EnvStep {
   int episode_length = 0;  // agent steps
   std::optional<bool> lap_finished;
   int tiles_visited = 0;
+  // CarRacing, after the step: no wheel on the road; or on it and driving the lap backwards.
+  bool off_road = false, wrong_way = false;
 };
 
 class Env {

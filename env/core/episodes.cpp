@@ -64,6 +64,8 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
   j["lap_finished_rate"] = s.lap_rate();
   j["returns"] = s.returns;
   j["lengths"] = s.lengths;
+  const bool car = env == "carracing";
+  if (car) j["off_road_steps"] = s.off_road_steps, j["wrong_way_steps"] = s.wrong_way_steps;
   const ScoreDistribution d = s.distribution();
   j["distribution"] = {{"min", d.min}, {"q05", d.q05}, {"q25", d.q25}, {"median", d.median},
                        {"q75", d.q75}, {"q95", d.q95}, {"max", d.max}, {"iqm", d.iqm}};
@@ -74,6 +76,7 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
     w["return"] = s.returns[i];
     w["length"] = s.lengths[i];
     w["lap_finished"] = s.lap_finished[i];
+    if (car) w["off_road_steps"] = s.off_road_steps[i], w["wrong_way_steps"] = s.wrong_way_steps[i];
     j["worst"].push_back(w);
   }
   return j.dump(2) + "\n";
@@ -86,7 +89,13 @@ std::string scores_summary(const EpisodeScores& s, bool laps) {
     const std::size_t w = s.worst(1).front();
     line += fmt::format(" (median {:.1f}, IQM {:.1f}, worst {:.1f} on track {})", d.median, d.iqm, s.returns[w], s.seeds[w]);
   }
-  if (laps) line += fmt::format(", lap finished {:.0f}%", 100 * s.lap_rate());
+  if (laps) {
+    const auto lost = [](const std::vector<int>& steps) {
+      return std::count_if(steps.begin(), steps.end(), [](int n) { return n >= kLostSteps; });
+    };
+    line += fmt::format(", lap finished {:.0f}%, {} episodes >= {} steps off the road, {} driving backwards",
+                        100 * s.lap_rate(), lost(s.off_road_steps), kLostSteps, lost(s.wrong_way_steps));
+  }
   return line;
 }
 
@@ -117,6 +126,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
       e.reset(seed, obs.data());
     }
     if (observer.on_start) observer.on_start(ep);
+    int off_road = 0, wrong_way = 0;
     while (true) {
       act(obs.data(), action.data());
       EnvStep r;
@@ -125,11 +135,14 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
         r = e.step(action.data(), obs.data());
       }
       if (observer.on_step) observer.on_step(ep);
+      off_road += r.off_road, wrong_way += r.wrong_way;
       if (r.episode_done) {
         res.returns.push_back(r.episode_return);
         res.lengths.push_back(r.episode_length);
         res.lap_finished.push_back(r.lap_finished.value_or(false));
         res.seeds.push_back(seed);
+        res.off_road_steps.push_back(off_road);
+        res.wrong_way_steps.push_back(wrong_way);
         break;
       }
     }

@@ -19,6 +19,8 @@ EpisodeScores scores(std::vector<double> returns) {
     s.lengths.push_back(100 + static_cast<int>(i));
     s.lap_finished.push_back(i % 2 == 0);
     s.seeds.push_back(500 + i);
+    s.off_road_steps.push_back(static_cast<int>(15 * i));
+    s.wrong_way_steps.push_back(static_cast<int>(50 * (i % 3)));
   }
   return s;
 }
@@ -58,6 +60,13 @@ TEST(Episodes, WorstListsTheLowestFirstAndTheJsonCarriesIt) {
   const std::string line = scores_summary(s, true);
   EXPECT_NE(line.find("worst 10.0 on track 504"), std::string::npos) << line;
   EXPECT_NE(line.find("lap finished 57%"), std::string::npos) << line;
+  // Off the road 0 15 30 45 60 75 90 steps, backwards 0 50 100 0 50 100 0: 3 and 4 at 50 or more.
+  EXPECT_NE(line.find("3 episodes >= 50 steps off the road, 4 driving backwards"), std::string::npos) << line;
+  EXPECT_EQ(j["off_road_steps"][6].get<int>(), 90);
+  EXPECT_EQ(j["worst"][0]["wrong_way_steps"].get<int>(), 50);
+  EXPECT_EQ(j["worst"][0]["off_road_steps"].get<int>(), 60);
+  const auto pendulum = nlohmann::json::parse(scores_json(s, "dir", "pendulum", true, 500, "deterministic"));
+  EXPECT_FALSE(pendulum.contains("off_road_steps"));
 }
 
 TEST(Episodes, CheckReplayRefusesAnotherEpisode) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "env/carracing/carracing_agent_env.h"
+#include "env/carracing/track.h"
 #include "env/carracing/wrappers.h"
 
 using namespace kerb::env;
@@ -156,6 +157,51 @@ TEST(CarRacingEnv, TrainingAidsChangeOnlyTheLearnersReward) {
   EXPECT_EQ(steps, 11);
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(p.episode_done);
+}
+
+TEST(Track, AlongTrackSpeedIsTheVelocityAlongTheNearestSegment) {
+  Track t;
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0}, {10, 10}, {0, 10}})
+    t.points.push_back({0, 0, x, y});
+  EXPECT_NEAR(along_track_speed(t, 5, 0.5, 3, 1), 3, 1e-12);
+  EXPECT_NEAR(along_track_speed(t, 5, -0.5, -3, 0), -3, 1e-12);
+  EXPECT_NEAR(along_track_speed(t, 10.5, 5, 0, 2), 2, 1e-12);
+  EXPECT_NEAR(along_track_speed(t, 0.4, 5, 0, 2), -2, 1e-12);  // the closing segment, (0,10) -> (0,0)
+}
+
+// Off the road and driving backwards, as the eval commands count them: neither while the car
+// stands or drives its first straight; at full lock it ends on the grass. On the same track with
+// the lap's order reversed (the start and the car's heading kept), the same straight is driven
+// backwards.
+TEST(CarRacingEnv, ReportsOffRoadAndWrongWaySteps) {
+  const float still[3] = {0, 0, 0}, gas[3] = {0, 0.5f, 0}, lock[3] = {1, 0.3f, 0};
+  CarRacingEnv env;
+  std::vector<std::uint8_t> o(env.spec().obs_bytes());
+  env.reset(0, o.data());
+  for (int t = 0; t < 5; ++t) {
+    const EnvStep r = env.step(still, o.data());
+    EXPECT_FALSE(r.off_road || r.wrong_way) << t;
+  }
+  for (int t = 0; t < 8; ++t) {
+    const EnvStep r = env.step(gas, o.data());
+    EXPECT_FALSE(r.off_road || r.wrong_way) << t;
+  }
+  int off = 0;
+  for (int t = 0; t < 150; ++t) {
+    const EnvStep r = env.step(lock, o.data());
+    off += r.off_road;
+    EXPECT_FALSE(r.off_road && r.wrong_way);
+  }
+  EXPECT_GT(off, 0);
+
+  Track reversed = env.car_racing().track();
+  std::reverse(reversed.points.begin() + 1, reversed.points.end());
+  std::reverse(reversed.border.begin() + 1, reversed.border.end());
+  env.car_racing().set_custom_track(reversed);
+  env.reset(0, o.data());
+  int backwards = 0;
+  for (int t = 0; t < 8; ++t) backwards += env.step(gas, o.data()).wrong_way;
+  EXPECT_GE(backwards, 5);  // all but the first steps, below the speed threshold
 }
 
 // The progress plane: a fifth channel, uniform, the steps since the last new tile scaled to
