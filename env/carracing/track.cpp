@@ -1,7 +1,6 @@
 #include "env/carracing/track.h"
 
 #include <algorithm>
-
 #include <cmath>
 #include <stdexcept>
 
