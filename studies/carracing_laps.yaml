@@ -19,6 +19,11 @@ configs:
   # never recovers (it drives the lap backwards or circles on the grass), so a crash costs every
   # tile that was left; a longer horizon weighs that cost more against the speed that risks it.
   - {name: gamma_0.995, gamma: 0.995}
+  # The progress plane, on gamma 0.995: the car cannot see that it drives the lap backwards or has
+  # lost the road, but its reward has stopped; an input channel of the steps since the last new
+  # tile (saturating at 25, 100 frames) lets the policy learn to turn round or search. With gamma
+  # 0.995, 12 of each run's 13-14 tracks under 750 are lost driving backwards.
+  - {name: gamma_0.995_progress_25, gamma: 0.995, progress_plane: 25}
 seeds: 2
 budget: 2000000
 eval: {every: 100000, episodes: 10}
