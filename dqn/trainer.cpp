@@ -1,6 +1,5 @@
 #include "dqn/trainer.h"
 
-
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -17,8 +16,8 @@
 #include "dqn/learner.h"
 #include "dqn/replay.h"
 #include "env/core/vector_env.h"
-#include "util/binary_io.h"
 #include "ppo/nn/threads.h"
+#include "util/binary_io.h"
 #include "util/eigen.h"
 #include "util/file_io.h"
 #include "util/run_files.h"

@@ -8,9 +8,9 @@
 
 #include "dqn/evaluate.h"
 #include "dqn/trainer.h"
+#include "ppo/nn/threads.h"
 #include "util/file_io.h"
 #include "util/subnormals.h"
-#include "ppo/nn/threads.h"
 
 using namespace kerb::dqn;
 

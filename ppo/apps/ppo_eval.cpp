@@ -9,9 +9,9 @@
 #include "util/file_io.h"
 #include "ppo/actor_critic.h"
 #include "ppo/evaluate.h"
+#include "ppo/nn/threads.h"
 #include "ppo/trainer.h"
 #include "util/subnormals.h"
-#include "ppo/nn/threads.h"
 
 using namespace kerb::ppo;
 

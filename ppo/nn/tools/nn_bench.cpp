@@ -10,13 +10,13 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include "ppo/nn/threads.h"
-#include "util/eigen.h"
 #include <fmt/format.h>
 
 #include "optim/adam.h"
 #include "ppo/nn/conv_onednn.h"
 #include "ppo/nn/sequential.h"
+#include "ppo/nn/threads.h"
+#include "util/eigen.h"
 
 using namespace kerb;
 using clock_type = std::chrono::steady_clock;
