@@ -34,6 +34,8 @@ const util::KeyRegistry<PpoConfig>& registry() {
       KERB_KEY_FLOAT(PpoConfig, friction_low, "MuJoCo tasks: lower end of the log-uniform friction draw"),
       KERB_KEY_FLOAT(PpoConfig, friction_high, "MuJoCo tasks: upper end of the log-uniform friction draw"),
       KERB_KEY_INT(PpoConfig, no_progress_steps, "training aid: end an episode after N agent steps without a new tile (0 off)"),
+      KERB_KEY_INT(PpoConfig, wrong_way_steps,
+                   "training aid: end an episode, as a crash, after N agent steps driving the lap backwards (0 off)"),
       KERB_KEY_FLOAT(PpoConfig, grass_penalty, "training aid: reward penalty per agent step on grass (0 off)"),
       KERB_KEY_INT(PpoConfig, progress_plane, "carracing: an input channel of the agent steps since the last new tile, saturating at N (0 off; also in evaluation)"),
       KERB_KEY_INT(PpoConfig, rollout_steps, "steps per env per update"),
@@ -123,6 +125,8 @@ void validate(const PpoConfig& c) {
   need(c.frame_stack >= 1 && c.frame_stack <= 16, "frame_stack", "must be in [1, 16]");
   need(c.zoom_frames >= 0 && c.zoom_frames <= 100'000, "zoom_frames", "must be in [0, 100000]");
   need(c.no_progress_steps >= 0, "no_progress_steps", "must be >= 0 (0 off)");
+  need(c.wrong_way_steps >= 0, "wrong_way_steps", "must be >= 0 (0 off)");
+  need(c.wrong_way_steps == 0 || c.env == "carracing", "wrong_way_steps", "is for carracing, not " + c.env);
   need(c.progress_plane >= 0 && c.progress_plane <= 100'000, "progress_plane", "must be in [0, 100000] (0 off)");
   need(c.progress_plane == 0 || c.env == "carracing", "progress_plane", "is for carracing, not " + c.env);
   need(c.floor_friction > 0 && c.floor_friction <= 100, "floor_friction", "must be in (0, 100]");

@@ -32,6 +32,7 @@ struct PpoConfig {
   double friction_low = 0.02, friction_high = 2.0;
   // training aids (off by default; never in evaluation scores)
   int no_progress_steps = 0;
+  int wrong_way_steps = 0;
   double grass_penalty = 0;
   // carracing: an input channel holding the agent steps since the last new tile, saturating at
   // this count (env::AgentObs; 0 off). An input, so evaluation sees it too.

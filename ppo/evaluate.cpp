@@ -37,6 +37,7 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
   env::TrainingAids aids;
   if (!for_evaluation) {
     aids.no_progress_steps = cfg.no_progress_steps;
+    aids.wrong_way_steps = cfg.wrong_way_steps;
     aids.grass_penalty = cfg.grass_penalty;
   }
   env::AgentObs extra;

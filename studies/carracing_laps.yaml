@@ -24,6 +24,11 @@ configs:
   # tile (saturating at 25, 100 frames) lets the policy learn to turn round or search. With gamma
   # 0.995, 12 of each run's 13-14 tracks under 750 are lost driving backwards.
   - {name: gamma_0.995_progress_25, gamma: 0.995, progress_plane: 25}
+  # The wrong-way aid, on gamma 0.995: in training only, a car that drives the lap backwards for
+  # 10 agent steps ends its episode as a crash. Driving backwards looks like driving forwards, so
+  # the critic values the states after a spin as it values good driving, and the spin that causes
+  # them is hardly blamed; ending the episode there makes their value nothing.
+  - {name: gamma_0.995_wrongway_10, gamma: 0.995, wrong_way_steps: 10}
 seeds: 2
 budget: 2000000
 eval: {every: 100000, episodes: 10}

@@ -59,6 +59,7 @@ void CarRacingEnv::reset_episode(std::optional<std::uint64_t> seed, void* obs) {
   pipe_->reset(seed);
   last_tiles_ = 0;
   steps_since_tile_ = 0;
+  wrong_way_run_ = 0;
   write_obs(obs);
 }
 
@@ -84,9 +85,11 @@ EnvStep CarRacingEnv::step_episode(const float* action, void* obs) {
     s.wrong_way = along_track_speed(base_->track(), p.x, p.y, v.x, v.y) < -kWrongWaySpeed;
   }
   steps_since_tile_ = r.info.tiles_visited > last_tiles_ ? 0 : steps_since_tile_ + 1;
+  wrong_way_run_ = s.wrong_way ? wrong_way_run_ + 1 : 0;
   double learner = r.reward;
   if (aids_.any()) {
     if (aids_.no_progress_steps > 0 && steps_since_tile_ >= aids_.no_progress_steps) s.truncated = true;
+    if (aids_.wrong_way_steps > 0 && wrong_way_run_ >= aids_.wrong_way_steps) s.terminated = true;
     if (r.info.on_grass) learner -= aids_.grass_penalty;
     learner *= aids_.reward_scale;
     if (aids_.reward_clip > 0) learner = std::clamp(learner, -aids_.reward_clip, aids_.reward_clip);

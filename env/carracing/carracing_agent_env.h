@@ -13,9 +13,16 @@ namespace kerb::env {
 struct TrainingAids {
   int no_progress_steps = 0;  // end (truncate) an episode after this many agent steps without a new tile; 0 = off
   double grass_penalty = 0;   // subtracted from the learner's reward per agent step ending on grass
+  // End (terminate, as a crash) an episode after this many consecutive agent steps driving the lap
+  // backwards (EnvStep::wrong_way); 0 = off. A car that spun round and drives on over visited tiles
+  // looks like one driving well, so the critic values it as one; ending the episode there gives the
+  // spin the value it has, none, where the true episode would run on to its time limit.
+  int wrong_way_steps = 0;
   double reward_clip = 0;     // clip the learner's reward to [-c, c]; 0 = off
   double reward_scale = 1;    // multiply the learner's reward
-  bool any() const { return no_progress_steps > 0 || grass_penalty != 0 || reward_clip > 0 || reward_scale != 1; }
+  bool any() const {
+    return no_progress_steps > 0 || wrong_way_steps > 0 || grass_penalty != 0 || reward_clip > 0 || reward_scale != 1;
+  }
 };
 
 // What the agent sees beside the frames. progress_plane > 0 appends one 84x84 channel, uniform,
@@ -45,7 +52,7 @@ class CarRacingEnv final : public Env {
   EnvSpec spec_;
   std::unique_ptr<FrameEnv> pipe_;
   CarRacing* base_ = nullptr;
-  int last_tiles_ = 0, steps_since_tile_ = 0;
+  int last_tiles_ = 0, steps_since_tile_ = 0, wrong_way_run_ = 0;
 };
 
 }  // namespace kerb::env

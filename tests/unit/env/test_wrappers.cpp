@@ -204,6 +204,42 @@ TEST(CarRacingEnv, ReportsOffRoadAndWrongWaySteps) {
   EXPECT_GE(backwards, 5);  // all but the first steps, below the speed threshold
 }
 
+// The wrong-way aid ends the learner's episode as a crash (terminated) at the step that makes its
+// count of consecutive backwards steps; the true reward and the frames are the plain env's.
+TEST(CarRacingEnv, WrongWayAidEndsTheEpisodeAfterItsCountOfBackwardsSteps) {
+  TrainingAids aids;
+  aids.wrong_way_steps = 3;
+  CarRacingEnv env({}, aids), plain;
+  for (CarRacingEnv* e : {&env, &plain}) {
+    std::vector<std::uint8_t> o(e->spec().obs_bytes());
+    e->reset(0, o.data());
+    Track reversed = e->car_racing().track();
+    std::reverse(reversed.points.begin() + 1, reversed.points.end());
+    std::reverse(reversed.border.begin() + 1, reversed.border.end());
+    e->car_racing().set_custom_track(reversed);
+  }
+  std::vector<std::uint8_t> o1(env.spec().obs_bytes()), o2(o1.size());
+  env.reset(0, o1.data());
+  plain.reset(0, o2.data());
+  const float gas[3] = {0, 0.5f, 0};
+  int run = 0, ended_at = -1;
+  for (int t = 0; t < 12 && ended_at < 0; ++t) {
+    const EnvStep r = env.step(gas, o1.data()), p = plain.step(gas, o2.data());
+    ASSERT_EQ(r.true_reward, p.true_reward) << t;
+    ASSERT_EQ(std::memcmp(o1.data(), o2.data(), o1.size()), 0) << t;
+    ASSERT_EQ(r.wrong_way, p.wrong_way) << t;
+    ASSERT_FALSE(p.episode_done) << t;
+    run = p.wrong_way ? run + 1 : 0;
+    ASSERT_EQ(r.episode_done, run >= 3) << t;
+    if (r.episode_done) {
+      EXPECT_TRUE(r.terminated);
+      EXPECT_FALSE(r.truncated);
+      ended_at = t;
+    }
+  }
+  EXPECT_GE(ended_at, 0) << "the aid never ended the backwards drive";
+}
+
 // The progress plane: a fifth channel, uniform, the steps since the last new tile scaled to
 // 0..255 and saturating; the four frames are the plain env's, byte for byte.
 TEST(CarRacingEnv, ProgressPlaneCountsTheStepsSinceTheLastNewTile) {
@@ -239,7 +275,9 @@ TEST(CarRacingEnv, ProgressPlaneCountsTheStepsSinceTheLastNewTile) {
     const EnvStep r = env.step(gas, o.data());
     if (tiles >= 0 && r.tiles_visited > tiles) cleared_at = t;
     tiles = r.tiles_visited;
-    if (cleared_at < 0) ASSERT_GT(plane_value(), 0) << t;
+    if (cleared_at < 0) {
+      ASSERT_GT(plane_value(), 0) << t;
+    }
   }
   ASSERT_GE(cleared_at, 0) << "no new tile under full gas";
   EXPECT_EQ(plane_value(), 0);
