@@ -60,6 +60,9 @@ const util::KeyRegistry<PpoConfig>& registry() {
       KERB_KEY_STRING(PpoConfig, beta_action,
                       "a Beta policy's deterministic action (evaluation): mean a/(a+b) | mode (a-1)/(a+b-2), which reaches the bounds"),
       KERB_KEY_FLOAT(PpoConfig, log_std_init, "initial log std of the Gaussian policy"),
+      KERB_KEY_STRING(PpoConfig, log_std_schedule,
+                      "learned (a trained parameter) | linear (not trained: log_std_init to log_std_final over the run)"),
+      KERB_KEY_FLOAT(PpoConfig, log_std_final, "the Gaussian's log std at the end of a linear log_std_schedule"),
       KERB_KEY_STRING(PpoConfig, trunk, "network trunk: nature (CNN) | mlp"),
       KERB_KEY_FLOAT(PpoConfig, cnn_width, "nature CNN channel multiplier (0.5 = half width)"),
       KERB_KEY_INT(PpoConfig, hidden, "nature CNN fully connected width"),
@@ -153,6 +156,10 @@ void validate(const PpoConfig& c) {
        "must be gaussian, tanh_gaussian or beta");
   need(c.beta_action == "mean" || c.beta_action == "mode", "beta_action", "must be mean or mode");
   need(c.log_std_init > -10 && c.log_std_init < 3, "log_std_init", "must be in (-10, 3)");
+  need(c.log_std_schedule == "learned" || c.log_std_schedule == "linear", "log_std_schedule", "must be learned or linear");
+  need(c.log_std_final > -10 && c.log_std_final < 3, "log_std_final", "must be in (-10, 3)");
+  need(c.log_std_schedule == "learned" || (c.distribution != "beta" && (c.continuous || c.env != "carracing")),
+       "log_std_schedule", "linear needs a Gaussian policy (continuous actions, distribution gaussian or tanh_gaussian)");
   need(c.trunk == "nature" || c.trunk == "mlp", "trunk", "must be nature or mlp");
   need(c.activation == "tanh" || c.activation == "relu", "activation", "must be tanh or relu");
   need(c.init == "orthogonal" || c.init == "lecun", "init", "must be orthogonal or lecun");

@@ -59,6 +59,11 @@ struct PpoConfig {
   std::string distribution = "gaussian";  // gaussian | tanh_gaussian | beta (continuous); categorical is implied by discrete
   std::string beta_action = "mean";       // a Beta policy's deterministic action: mean | mode
   double log_std_init = -0.5;
+  // learned: the log std is a trained parameter. linear: it is not trained but set before each
+  // rollout to log_std_init + (log_std_final - log_std_init) * update / updates, so the noise the
+  // policy is trained under shrinks towards the deterministic policy that evaluation scores.
+  std::string log_std_schedule = "learned";
+  double log_std_final = -1.6;
   // network
   std::string trunk = "nature";  // nature | mlp
   double cnn_width = 0.5;  // half-width Nature CNN: 4x fewer FLOPs, what 2 cores can train in an hour

@@ -106,6 +106,9 @@ UpdateStats ppo_update(Learner learner, Rollout& ro, const PpoConfig& cfg, long 
   std::vector<std::uint8_t> mobs(ob * mb);
   std::vector<float> mact(static_cast<std::size_t>(mb) * aw), mlogp(mb), madv(mb), mret(mb), mval(mb);
   const LossConfig lc{cfg.clip, cfg.value_coef, cfg.entropy_coef, cfg.clip_value};
+  // A scheduled log std is not trained: no gradient, and its value restored after each step.
+  const bool fixed_log_std = cfg.log_std_schedule != "learned";
+  const std::vector<float> log_std(model.log_std().begin(), model.log_std().end());
   for (int epoch = 0; epoch < cfg.epochs; ++epoch) {
     std::shuffle(idx.begin(), idx.end(), learner.rng.engine);
     bool stop = false;
@@ -120,6 +123,7 @@ UpdateStats ppo_update(Learner learner, Rollout& ro, const PpoConfig& cfg, long 
       if (cfg.norm_adv && cfg.norm_adv_over == "minibatch") standardize(madv);
       const Minibatch batch{mb, mobs.data(), mact.data(), mlogp.data(), madv.data(), mret.data(), mval.data()};
       const LossStats ls = minibatch_loss(model, learner.replica, batch, lc, ob, aw);
+      if (fixed_log_std) std::fill(model.log_std_grad().begin(), model.log_std_grad().end(), 0.f);
       const double gn = cfg.max_grad_norm > 0 ? optim::clip_grad_norm(model.grads(), cfg.max_grad_norm)
                                               : optim::global_norm(model.grads());
       if (!std::isfinite(ls.loss) || !std::isfinite(gn)) {
@@ -129,6 +133,7 @@ UpdateStats ppo_update(Learner learner, Rollout& ro, const PpoConfig& cfg, long 
         return st;
       }
       const optim::StepDiagnostics d = learner.opt.step(model.params(), model.grads());
+      if (fixed_log_std) std::copy(log_std.begin(), log_std.end(), model.log_std().begin());  // weight decay too
       ++st.minibatches;
       st.loss += ls;
       st.grad_norm += gn;

@@ -225,6 +225,41 @@ TEST(Training, SlipperyAntResumesAcrossAFrictionChangeAndLogsPlasticity) {
   fs::remove_all(root);
 }
 
+// A linear log-std schedule is followed, not trained: every update's entropy is the Gaussian's at
+// the scheduled log std (weight decay, which would pull a parameter towards 0, included), and a
+// paused run resumes onto the same weights.
+TEST(Training, LinearLogStdScheduleIsFollowedNotTrained) {
+  PpoConfig c = quick();
+  c.total_steps = 6 * c.num_envs * c.rollout_steps;
+  c.eval_every = 0;
+  c.checkpoint_every = 0;
+  c.log_std_schedule = "linear";
+  c.log_std_init = -0.5;
+  c.log_std_final = -2.0;
+  c.weight_decay = 1e-3;
+  const fs::path root = fs::temp_directory_path() / "kerb_training_log_std_test";
+  fs::remove_all(root);
+  const fs::path a = root / "straight", b = root / "paused";
+  ASSERT_EQ(Trainer(c, a.string(), {"test"}).run(false), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(false, 2 * c.num_envs * c.rollout_steps), 0);
+  ASSERT_EQ(Trainer(c, b.string(), {"test"}).run(true), 0);
+  EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
+
+  const kerb::util::CsvTable t = kerb::util::read_csv_table((a / "updates.csv").string());
+  ASSERT_EQ(t.rows.size(), 6u);
+  const double per_dim = 0.5 * (1 + std::log(2 * M_PI));  // Pendulum: one action dimension
+  for (std::size_t u = 0; u < t.rows.size(); ++u) {
+    const double log_std = static_cast<float>(-0.5 + (-2.0 + 0.5) * u / 6.0);
+    EXPECT_NEAR(t.rows[u][t.column("entropy")], per_dim + log_std, 1e-5) << "update " << u;
+  }
+  c.distribution = "beta";
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.distribution = "gaussian";
+  c.log_std_schedule = "cosine";
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  fs::remove_all(root);
+}
+
 // The main job's pixel network (oneDNN's convolutions where the build has them, on two threads:
 // data-parallel halves of each minibatch) is deterministic: a run paused after two updates and
 // resumed ends on the uninterrupted run's weights and episodes, bit for bit.
