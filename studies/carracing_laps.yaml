@@ -29,6 +29,10 @@ configs:
   # the critic values the states after a spin as it values good driving, and the spin that causes
   # them is hardly blamed; ending the episode there makes their value nothing.
   - {name: gamma_0.995_wrongway_10, gamma: 0.995, wrong_way_steps: 10}
+  # The log std annealed instead of learned, on gamma 0.995: the learned std is still 0.42-0.53
+  # per action when training ends, so the policy is trained under much noise and scored without
+  # it; here the noise shrinks linearly from the default's sigma 0.61 (log -0.5) to 0.14 (log -2).
+  - {name: gamma_0.995_logstd_2, gamma: 0.995, log_std_schedule: linear, log_std_final: -2.0}
 seeds: 2
 budget: 2000000
 eval: {every: 100000, episodes: 10}
