@@ -169,6 +169,17 @@ TEST(Track, AlongTrackSpeedIsTheVelocityAlongTheNearestSegment) {
   EXPECT_NEAR(along_track_speed(t, 0.4, 5, 0, 2), -2, 1e-12);  // the closing segment, (0,10) -> (0,0)
 }
 
+namespace {
+// The env's current track with the lap's order reversed, the start and the car's heading kept: the
+// car's first straight is then driven backwards.
+void reverse_the_lap(CarRacingEnv& env) {
+  Track reversed = env.car_racing().track();
+  std::reverse(reversed.points.begin() + 1, reversed.points.end());
+  std::reverse(reversed.border.begin() + 1, reversed.border.end());
+  env.car_racing().set_custom_track(reversed);
+}
+}  // namespace
+
 // Off the road and driving backwards, as the eval commands count them: neither while the car
 // stands or drives its first straight; at full lock it ends on the grass. On the same track with
 // the lap's order reversed (the start and the car's heading kept), the same straight is driven
@@ -194,10 +205,7 @@ TEST(CarRacingEnv, ReportsOffRoadAndWrongWaySteps) {
   }
   EXPECT_GT(off, 0);
 
-  Track reversed = env.car_racing().track();
-  std::reverse(reversed.points.begin() + 1, reversed.points.end());
-  std::reverse(reversed.border.begin() + 1, reversed.border.end());
-  env.car_racing().set_custom_track(reversed);
+  reverse_the_lap(env);
   env.reset(0, o.data());
   int backwards = 0;
   for (int t = 0; t < 8; ++t) backwards += env.step(gas, o.data()).wrong_way;
@@ -213,10 +221,7 @@ TEST(CarRacingEnv, WrongWayAidEndsTheEpisodeAfterItsCountOfBackwardsSteps) {
   for (CarRacingEnv* e : {&env, &plain}) {
     std::vector<std::uint8_t> o(e->spec().obs_bytes());
     e->reset(0, o.data());
-    Track reversed = e->car_racing().track();
-    std::reverse(reversed.points.begin() + 1, reversed.points.end());
-    std::reverse(reversed.border.begin() + 1, reversed.border.end());
-    e->car_racing().set_custom_track(reversed);
+    reverse_the_lap(*e);
   }
   std::vector<std::uint8_t> o1(env.spec().obs_bytes()), o2(o1.size());
   env.reset(0, o1.data());
