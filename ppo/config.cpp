@@ -158,7 +158,7 @@ void validate(const PpoConfig& c) {
   need(c.log_std_init > -10 && c.log_std_init < 3, "log_std_init", "must be in (-10, 3)");
   need(c.log_std_schedule == "learned" || c.log_std_schedule == "linear", "log_std_schedule", "must be learned or linear");
   need(c.log_std_final > -10 && c.log_std_final < 3, "log_std_final", "must be in (-10, 3)");
-  need(c.log_std_schedule == "learned" || (c.distribution != "beta" && (c.continuous || c.env != "carracing")),
+  need(log_std_learned(c) || (c.distribution != "beta" && (c.continuous || c.env != "carracing")),
        "log_std_schedule", "linear needs a Gaussian policy (continuous actions, distribution gaussian or tanh_gaussian)");
   need(c.trunk == "nature" || c.trunk == "mlp", "trunk", "must be nature or mlp");
   need(c.activation == "tanh" || c.activation == "relu", "activation", "must be tanh or relu");

@@ -101,6 +101,8 @@ void apply_yaml_file(PpoConfig& cfg, const std::string& path);
 void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string& source);
 // Checks ranges and combinations; throws naming the key and the allowed range.
 void validate(const PpoConfig& cfg);
+// Whether the Gaussian's log std is a trained parameter (else log_std_schedule sets it).
+inline bool log_std_learned(const PpoConfig& cfg) { return cfg.log_std_schedule == "learned"; }
 // The resolved config as YAML (what --print-config prints and config.yaml stores).
 std::string to_yaml(const PpoConfig& cfg);
 // Defaults per task: pendulum and the MuJoCo tasks get MLP recipes.

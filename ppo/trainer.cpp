@@ -163,8 +163,8 @@ struct Trainer::Impl {
   bool iterate() {
     const auto t0 = clock_type::now();
     opt->set_lr(std::max(sched.at(counters.update), 1e-12));
-    if (cfg.log_std_schedule == "linear") {
-      const double progress = std::min(1.0, static_cast<double>(counters.update) / num_updates);
+    if (!log_std_learned(cfg)) {  // linear, the one schedule; iterate() runs only for update < num_updates
+      const double progress = static_cast<double>(counters.update) / num_updates;
       const auto v = static_cast<float>(cfg.log_std_init + (cfg.log_std_final - cfg.log_std_init) * progress);
       for (float& ls : model->log_std()) ls = v;
     }

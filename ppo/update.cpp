@@ -107,7 +107,7 @@ UpdateStats ppo_update(Learner learner, Rollout& ro, const PpoConfig& cfg, long 
   std::vector<float> mact(static_cast<std::size_t>(mb) * aw), mlogp(mb), madv(mb), mret(mb), mval(mb);
   const LossConfig lc{cfg.clip, cfg.value_coef, cfg.entropy_coef, cfg.clip_value};
   // A scheduled log std is not trained: no gradient, and its value restored after each step.
-  const bool fixed_log_std = cfg.log_std_schedule != "learned";
+  const bool fixed_log_std = !log_std_learned(cfg);
   const std::vector<float> log_std(model.log_std().begin(), model.log_std().end());
   for (int epoch = 0; epoch < cfg.epochs; ++epoch) {
     std::shuffle(idx.begin(), idx.end(), learner.rng.engine);
