@@ -293,10 +293,8 @@ class LocalRunner {
 
   // Runs the queue to the end, or until SIGINT/SIGTERM; returns the study's exit code.
   int run() {
-    log_ << fmt::format("study {}: {} configs x {} seeds = {} runs; {} finished, {} to run, {} at a time ({} threads "
-                        "each) -> {}\n",
-                        spec_.name, spec_.configs.size(), spec_.seeds.size(), spec_.runs.size(), done_before_,
-                        queue_.size(), spec_.workers, spec_.threads, spec_.out);
+    log_ << fmt::format("study {}: {}; {} finished, {} to run, {} at a time ({} threads each) -> {}\n", spec_.name,
+                        describe_runs(spec_), done_before_, queue_.size(), spec_.workers, spec_.threads, spec_.out);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     while (next_ < queue_.size() || !children_.empty()) {

@@ -196,10 +196,8 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
   const std::string name = slurm_job_name(spec);
   int done_before = 0;
   for (const auto& st : prep.states) done_before += finished(st.status);
-  log << fmt::format("study {}: {} configs x {} seeds = {} runs; {} finished; backend slurm (job name {}), {} at a "
-                     "time ({} threads each) -> {}\n",
-                     spec.name, spec.configs.size(), spec.seeds.size(), spec.runs.size(), done_before, name,
-                     spec.workers, spec.threads, spec.out);
+  log << fmt::format("study {}: {}; {} finished; backend slurm (job name {}), {} at a time ({} threads each) -> {}\n",
+                     spec.name, describe_runs(spec), done_before, name, spec.workers, spec.threads, spec.out);
 
   // The runs Slurm held at the last poll. A submitted run joins at once: a task can start and end
   // between two polls, and its end must still be read.

@@ -442,6 +442,34 @@ void expand_runs(StudySpec& s) {
     for (const auto seed : s.seeds) s.runs.push_back(resolve_run(s, c, seed));
 }
 
+StudySpec select_runs(const StudySpec& spec, const std::vector<std::string>& names) {
+  std::set<std::string> wanted;
+  for (const auto& name : names) {
+    const auto before = wanted.size();
+    for (const auto& run : spec.runs)
+      if (run.id == name || run.config == name) wanted.insert(run.id);
+    if (wanted.size() == before) {
+      std::string configs;
+      for (const auto& c : spec.configs) configs += (configs.empty() ? "" : ", ") + c.name;
+      throw std::invalid_argument(fmt::format("--only: '{}' is neither a config nor a run of study {}; its configs are "
+                                              "{}, and a run is named CONFIG-sSEED (seeds {}..{})",
+                                              name, spec.name, configs, spec.seeds.front(), spec.seeds.back()));
+    }
+  }
+  StudySpec out = spec;
+  out.runs.clear();
+  for (const auto& run : spec.runs)
+    if (wanted.count(run.id)) out.runs.push_back(run);
+  out.selection = true;
+  return out;
+}
+
+std::string describe_runs(const StudySpec& spec) {
+  const std::size_t all = spec.configs.size() * spec.seeds.size();
+  if (spec.selection) return fmt::format("{} of its {} runs (--only)", spec.runs.size(), all);
+  return fmt::format("{} configs x {} seeds = {} runs", spec.configs.size(), spec.seeds.size(), spec.runs.size());
+}
+
 const std::vector<std::pair<std::string, std::string>>& study_owned_keys() { return kStudyOwned; }
 
 namespace {

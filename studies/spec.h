@@ -75,7 +75,8 @@ struct StudySpec {
   int eval_episodes = 0, workers = 1, threads = 1;
   CollapseRule collapse;
   BootstrapOptions bootstrap;
-  std::vector<StudyRun> runs;  // configs x seeds, config-major
+  std::vector<StudyRun> runs;  // configs x seeds, config-major (or a selection: select_runs)
+  bool selection = false;      // runs holds only the runs `study run --only` chose
 };
 
 // A path, or a bare name looked up as studies/NAME[.yaml] under the working directory and the
@@ -90,6 +91,11 @@ StudySpec parse_study(const std::string& text, const std::string& path,
 
 // spec.runs from spec.configs x spec.seeds, config-major, each resolved (resolve_run_config).
 void expand_runs(StudySpec& spec);
+// The spec with only the runs `names` choose, each a config's name (all its seeds) or a run's id
+// (CONFIG-sSEED), in the spec's order. Throws for a name that chooses nothing, listing the configs.
+StudySpec select_runs(const StudySpec& spec, const std::vector<std::string>& names);
+// "5 configs x 2 seeds = 10 runs", or "3 of its 10 runs (--only)" for a selection.
+std::string describe_runs(const StudySpec& spec);
 // The ppo-train keys a study sets on every run, each with the study key that sets it.
 const std::vector<std::pair<std::string, std::string>>& study_owned_keys();
 

@@ -24,11 +24,14 @@ int main(int argc, char** argv) {
   CLI::App app{"study: sweeps of PPO and DQN runs with collapse metrics and honest seed statistics"};
   app.require_subcommand(1);
   std::string file, ppo_train, dqn_train, backend, tasks_file;
+  std::vector<std::string> only;
   int task_index = -1;
   bool dry_run = false, restart_changed = false, no_report = false, detach = false;
   double progress_every = 30;
   auto* run = app.add_subcommand("run", "run or continue every (config, seed) of a study");
   run->add_option("file", file, "study YAML (a path, or a name in studies/)")->required();
+  run->add_option("--only", only, "run only these configs (every seed) or runs (CONFIG-sSEED); the others stay as they are")
+      ->delimiter(',');
   run->add_flag("--dry-run", dry_run, "validate and list the runs, train nothing");
   run->add_flag("--restart-changed", restart_changed, "discard and redo runs whose config the study file changed");
   run->add_option("--ppo-train", ppo_train, "the ppo-train binary (default: the one built beside study)");
@@ -65,13 +68,18 @@ int main(int argc, char** argv) {
     StudySpec spec = load_study(file);
     if (!backend.empty()) spec.backend = backend;
     if (run->parsed()) {
+      const StudySpec chosen = only.empty() ? spec : select_runs(spec, only);
       if (dry_run) {
-        std::cout << fmt::format("study {} ({}): {} configs x {} seeds = {} runs of {} agent steps -> {}\n", spec.name,
-                                 spec.path, spec.configs.size(), spec.seeds.size(), spec.runs.size(), spec.budget,
-                                 spec.out);
+        std::cout << fmt::format("study {} ({}): {} of {} agent steps -> {}\n", spec.name, spec.path,
+                                 describe_runs(chosen), spec.budget, spec.out);
         for (const auto& c : spec.configs) {
           std::cout << "  " << c.name << ":";
           for (const auto& [k, v] : c.overrides) std::cout << " " << k << "=" << v;
+          std::cout << "\n";
+        }
+        if (chosen.selection) {
+          std::cout << "  chosen:";
+          for (const auto& r : chosen.runs) std::cout << " " << r.id;
           std::cout << "\n";
         }
         return 0;
@@ -85,7 +93,12 @@ int main(int argc, char** argv) {
       opt.study_bin = self;
       opt.detach = detach;
       if (detach && spec.backend != "slurm") throw std::invalid_argument("--detach is for the slurm backend");
-      return run_study(spec, opt, std::cout);
+      if (only.empty()) return run_study(spec, opt, std::cout);
+      // The report covers the whole study, not only the runs chosen here.
+      opt.report = false;
+      const int rc = run_study(chosen, opt, std::cout);
+      if (!no_report && !detach && rc != 130) write_report(spec, std::cout);
+      return rc;
     }
     if (status->parsed()) {
       print_status(spec, std::cout);

@@ -150,6 +150,38 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
   fs::remove_all(dir);
 }
 
+// --only runs the chosen runs and leaves the others untouched; the report still covers the study.
+TEST(StudyRunner, OnlyRunsTheChosenRunsAndReportsTheWholeStudy) {
+  const fs::path dir = fresh_dir("only");
+  const StudySpec s = write_and_load(dir, tiny_study((dir / "out").string(), 8192, 2, "  - {name: b, clip: 0.3}\n"));
+  std::ostringstream log;
+  RunOptions opt;
+  opt.ppo_train = KERB_PPO_TRAIN_BIN;
+  opt.report = false;
+  ASSERT_EQ(run_study(select_runs(s, {"adam-s2"}), opt, log), 0) << log.str();
+  EXPECT_NE(log.str().find("1 of its 4 runs (--only); 0 finished, 1 to run"), std::string::npos) << log.str();
+  EXPECT_TRUE(fs::exists(s.out + "/runs/adam-s2/result.json"));
+  for (const char* id : {"adam-s1", "b-s1", "b-s2"}) EXPECT_FALSE(fs::exists(s.out + "/runs/" + id)) << id;
+
+  const std::string cmd = std::string(KERB_STUDY_BIN) + " run " + (dir / "tiny.yaml").string() + " --ppo-train " +
+                          KERB_PPO_TRAIN_BIN + " --only b > " + (dir / "second.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << kerb::util::read_file((dir / "second.log").string());
+  const auto m = manifest(s);
+  for (const char* id : {"adam-s2", "b-s1", "b-s2"}) EXPECT_EQ(m["runs"][id]["status"], "done") << id;
+  EXPECT_FALSE(m["runs"].contains("adam-s1"));  // not chosen, so neither run nor recorded
+  EXPECT_FALSE(fs::exists(s.out + "/runs/adam-s1"));
+  const StudyReport rep = build_report(s);
+  EXPECT_EQ(rep.runs.size(), 3u);  // adam-s2 from the first call is in the second call's report
+  EXPECT_NE(kerb::util::read_file(s.out + "/runs.csv").find("adam-s2"), std::string::npos);
+
+  const std::string bad = std::string(KERB_STUDY_BIN) + " run " + (dir / "tiny.yaml").string() + " --only adam-s5 > " +
+                          (dir / "bad.log").string() + " 2>&1";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_NE(kerb::util::read_file((dir / "bad.log").string()).find("'adam-s5' is neither a config nor a run"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
 // One study, two learners: PPO and DQN on CarRacing's five actions, each run by its own program,
 // reported with the same statistics.
 TEST(StudyRunner, PpoAndDqnRunsInOneStudy) {

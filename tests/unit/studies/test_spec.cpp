@@ -58,6 +58,25 @@ TEST(StudySpec, ExpandsConfigsTimesGridTimesSeeds) {
   EXPECT_EQ(s.bootstrap.reps, 500);
 }
 
+TEST(StudySpec, OnlyChoosesConfigsOrRunsAndListsTheConfigsOnAMiss) {
+  const StudySpec s = parse_study(kGood, "t.yaml");
+  EXPECT_EQ(describe_runs(s), "4 configs x 2 seeds = 8 runs");
+  const StudySpec c = select_runs(s, {"ns,lr=0.0003", "adam,lr=0.001-s7"});
+  std::vector<std::string> ids;
+  for (const auto& r : c.runs) ids.push_back(r.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"adam,lr=0.001-s7", "ns,lr=0.0003-s3", "ns,lr=0.0003-s7"}));
+  EXPECT_EQ(describe_runs(c), "3 of its 8 runs (--only)");
+  try {
+    select_runs(s, {"adam,lr=0.001", "adam,lr=0.001-s9"});
+    FAIL() << "a name that chooses no run was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'adam,lr=0.001-s9' is neither a config nor a run"), std::string::npos) << what;
+    EXPECT_NE(what.find("ns,lr=0.001, ns,lr=0.0003"), std::string::npos) << what;
+    EXPECT_NE(what.find("CONFIG-sSEED (seeds 3..7)"), std::string::npos) << what;
+  }
+}
+
 TEST(StudySpec, ZipPairsAxesAndSeedCountsFromOne) {
   const StudySpec s = parse_study(R"(base: {env: pendulum}
 zip: {beta1: [0.9, 0.99], beta2: [0.999, 0.99]}
