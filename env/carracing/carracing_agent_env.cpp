@@ -17,6 +17,8 @@ namespace {
 // Slower than this against the lap (world units per second; full speed is ~100) is a car turning
 // or sliding, not driving backwards.
 constexpr double kWrongWaySpeed = 3.0;
+// Far below any driving speed (tens of units/s) and above a standing car's jitter.
+constexpr double kStandingSpeed = 1.0;
 }  // namespace
 
 CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids, AgentObs extra)
@@ -79,9 +81,11 @@ EnvStep CarRacingEnv::step_episode(const float* action, void* obs) {
   s.truncated = r.truncated;
   s.tiles_visited = r.info.tiles_visited;
   s.off_road = r.info.on_grass;
+  const b2Body* hull = base_->car().hull();
+  const b2Vec2 v = hull->GetLinearVelocity();
+  s.standing = v.Length() < kStandingSpeed;
   if (!s.off_road) {
-    const b2Body* hull = base_->car().hull();
-    const b2Vec2 p = hull->GetPosition(), v = hull->GetLinearVelocity();
+    const b2Vec2 p = hull->GetPosition();
     s.wrong_way = along_track_speed(base_->track(), p.x, p.y, v.x, v.y) < -kWrongWaySpeed;
   }
   steps_since_tile_ = r.info.tiles_visited > last_tiles_ ? 0 : steps_since_tile_ + 1;

@@ -50,6 +50,8 @@ struct EnvStep {
   int tiles_visited = 0;
   // CarRacing, after the step: no wheel on the road; or on it and driving the lap backwards.
   bool off_road = false, wrong_way = false;
+  // CarRacing, after the step: the car all but stands (under 1 unit/s), e.g. stuck at a road edge.
+  bool standing = false;
 };
 
 class Env {

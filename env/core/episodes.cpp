@@ -65,7 +65,11 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
   j["returns"] = s.returns;
   j["lengths"] = s.lengths;
   const bool car = env == "carracing";
-  if (car) j["off_road_steps"] = s.off_road_steps, j["wrong_way_steps"] = s.wrong_way_steps;
+  if (car) {
+    j["off_road_steps"] = s.off_road_steps;
+    j["wrong_way_steps"] = s.wrong_way_steps;
+    j["standing_steps"] = s.standing_steps;
+  }
   const ScoreDistribution d = s.distribution();
   j["distribution"] = {{"min", d.min}, {"q05", d.q05}, {"q25", d.q25}, {"median", d.median},
                        {"q75", d.q75}, {"q95", d.q95}, {"max", d.max}, {"iqm", d.iqm}};
@@ -76,7 +80,11 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
     w["return"] = s.returns[i];
     w["length"] = s.lengths[i];
     w["lap_finished"] = s.lap_finished[i];
-    if (car) w["off_road_steps"] = s.off_road_steps[i], w["wrong_way_steps"] = s.wrong_way_steps[i];
+    if (car) {
+      w["off_road_steps"] = s.off_road_steps[i];
+      w["wrong_way_steps"] = s.wrong_way_steps[i];
+      w["standing_steps"] = s.standing_steps[i];
+    }
     j["worst"].push_back(w);
   }
   return j.dump(2) + "\n";
@@ -93,8 +101,9 @@ std::string scores_summary(const EpisodeScores& s, bool laps) {
     const auto lost = [](const std::vector<int>& steps) {
       return std::count_if(steps.begin(), steps.end(), [](int n) { return n >= kLostSteps; });
     };
-    line += fmt::format(", lap finished {:.0f}%, {} episodes >= {} steps off the road, {} driving backwards",
-                        100 * s.lap_rate(), lost(s.off_road_steps), kLostSteps, lost(s.wrong_way_steps));
+    line += fmt::format(", lap finished {:.0f}%, {} episodes >= {} steps off the road, {} driving backwards, {} standing still",
+                        100 * s.lap_rate(), lost(s.off_road_steps), kLostSteps, lost(s.wrong_way_steps),
+                        lost(s.standing_steps));
   }
   return line;
 }
@@ -126,7 +135,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
       e.reset(seed, obs.data());
     }
     if (observer.on_start) observer.on_start(ep);
-    int off_road = 0, wrong_way = 0;
+    int off_road = 0, wrong_way = 0, standing = 0;
     while (true) {
       act(obs.data(), action.data());
       EnvStep r;
@@ -135,7 +144,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
         r = e.step(action.data(), obs.data());
       }
       if (observer.on_step) observer.on_step(ep);
-      off_road += r.off_road, wrong_way += r.wrong_way;
+      off_road += r.off_road, wrong_way += r.wrong_way, standing += r.standing;
       if (r.episode_done) {
         res.returns.push_back(r.episode_return);
         res.lengths.push_back(r.episode_length);
@@ -143,6 +152,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
         res.seeds.push_back(seed);
         res.off_road_steps.push_back(off_road);
         res.wrong_way_steps.push_back(wrong_way);
+        res.standing_steps.push_back(standing);
         break;
       }
     }

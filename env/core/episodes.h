@@ -25,9 +25,9 @@ struct EpisodeScores {
   std::vector<int> lengths;
   std::vector<bool> lap_finished;
   std::vector<std::uint64_t> seeds;
-  // CarRacing: steps that ended with no wheel on the road, and on the road driving the lap
-  // backwards (after a spin): how the tracks that score low were lost.
-  std::vector<int> off_road_steps, wrong_way_steps;
+  // CarRacing: steps that ended with no wheel on the road, on the road driving the lap backwards
+  // (after a spin), and standing still (stuck): how the tracks that score low were lost.
+  std::vector<int> off_road_steps, wrong_way_steps, standing_steps;
   double mean() const;
   double std() const;  // population standard deviation (0 for fewer than 2 episodes)
   double lap_rate() const;
@@ -47,15 +47,15 @@ struct EpisodeObserver {
 // The scores as the eval commands print them: {checkpoint, env, continuous, episodes, first_seed,
 // policy, mean, std, lap_finished_rate, returns, lengths, distribution {min, q05, q25, median, q75,
 // q95, max, iqm}, worst [{seed, return, length, lap_finished}, the 5 lowest, lowest first]}, as
-// indented JSON; for carracing also off_road_steps and wrong_way_steps per episode and in each
-// worst entry.
+// indented JSON; for carracing also off_road_steps, wrong_way_steps and standing_steps per episode
+// and in each worst entry.
 std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, const std::string& env, bool continuous,
                         std::uint64_t first_seed, const std::string& policy);
 
 // One line for a terminal: mean +- std over n episodes, median, IQM, the worst episode's return and
 // track, and with `laps` (CarRacing) the lap-finished rate and how many episodes spent
 // kLostSteps or more steps off the road (cutting corners over the grass is common; a car lost on
-// it spends most of the episode there), or driving backwards.
+// it spends most of the episode there), driving backwards, or standing still.
 inline constexpr int kLostSteps = 50;  // of the 238 of a full CarRacing episode
 std::string scores_summary(const EpisodeScores& s, bool laps);
 

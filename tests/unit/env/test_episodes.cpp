@@ -21,6 +21,7 @@ EpisodeScores scores(std::vector<double> returns) {
     s.seeds.push_back(500 + i);
     s.off_road_steps.push_back(static_cast<int>(15 * i));
     s.wrong_way_steps.push_back(static_cast<int>(50 * (i % 3)));
+    s.standing_steps.push_back(i == 2 ? 120 : 0);
   }
   return s;
 }
@@ -60,8 +61,12 @@ TEST(Episodes, WorstListsTheLowestFirstAndTheJsonCarriesIt) {
   const std::string line = scores_summary(s, true);
   EXPECT_NE(line.find("worst 10.0 on track 504"), std::string::npos) << line;
   EXPECT_NE(line.find("lap finished 57%"), std::string::npos) << line;
-  // Off the road 0 15 30 45 60 75 90 steps, backwards 0 50 100 0 50 100 0: 3 and 4 at 50 or more.
-  EXPECT_NE(line.find("3 episodes >= 50 steps off the road, 4 driving backwards"), std::string::npos) << line;
+  // Off the road 0 15 30 45 60 75 90 steps, backwards 0 50 100 0 50 100 0, standing only in the
+  // third: 3, 4 and 1 at 50 or more.
+  EXPECT_NE(line.find("3 episodes >= 50 steps off the road, 4 driving backwards, 1 standing still"), std::string::npos)
+      << line;
+  EXPECT_EQ(j["standing_steps"][2].get<int>(), 120);
+  EXPECT_EQ(j["worst"][0]["standing_steps"].get<int>(), 0);
   EXPECT_EQ(j["off_road_steps"][6].get<int>(), 90);
   EXPECT_EQ(j["worst"][0]["wrong_way_steps"].get<int>(), 50);
   EXPECT_EQ(j["worst"][0]["off_road_steps"].get<int>(), 60);

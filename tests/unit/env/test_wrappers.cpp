@@ -180,11 +180,11 @@ void reverse_the_lap(CarRacingEnv& env) {
 }
 }  // namespace
 
-// Off the road and driving backwards, as the eval commands count them: neither while the car
-// stands or drives its first straight; at full lock it ends on the grass. On the same track with
-// the lap's order reversed (the start and the car's heading kept), the same straight is driven
-// backwards.
-TEST(CarRacingEnv, ReportsOffRoadAndWrongWaySteps) {
+// Off the road, driving backwards and standing still, as the eval commands count them: the car
+// stands until it is given gas, then drives its first straight on the road and the right way; at
+// full lock it ends on the grass. On the same track with the lap's order reversed (the start and
+// the car's heading kept), the same straight is driven backwards.
+TEST(CarRacingEnv, ReportsOffRoadWrongWayAndStandingSteps) {
   const float still[3] = {0, 0, 0}, gas[3] = {0, 0.5f, 0}, lock[3] = {1, 0.3f, 0};
   CarRacingEnv env;
   std::vector<std::uint8_t> o(env.spec().obs_bytes());
@@ -192,10 +192,12 @@ TEST(CarRacingEnv, ReportsOffRoadAndWrongWaySteps) {
   for (int t = 0; t < 5; ++t) {
     const EnvStep r = env.step(still, o.data());
     EXPECT_FALSE(r.off_road || r.wrong_way) << t;
+    EXPECT_TRUE(r.standing) << t;
   }
   for (int t = 0; t < 8; ++t) {
     const EnvStep r = env.step(gas, o.data());
     EXPECT_FALSE(r.off_road || r.wrong_way) << t;
+    if (t >= 2) EXPECT_FALSE(r.standing) << t;
   }
   int off = 0;
   for (int t = 0; t < 150; ++t) {
