@@ -101,7 +101,8 @@ std::string scores_summary(const EpisodeScores& s, bool laps) {
     const auto lost = [](const std::vector<int>& steps) {
       return std::count_if(steps.begin(), steps.end(), [](int n) { return n >= kLostSteps; });
     };
-    line += fmt::format(", lap finished {:.0f}%, {} episodes >= {} steps off the road, {} driving backwards, {} standing still",
+    line += fmt::format(", lap finished {:.0f}%, {} episodes >= {} steps off the road, {} driving backwards, "
+                        "{} standing still",
                         100 * s.lap_rate(), lost(s.off_road_steps), kLostSteps, lost(s.wrong_way_steps),
                         lost(s.standing_steps));
   }
