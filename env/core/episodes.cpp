@@ -1,7 +1,9 @@
 #include "env/core/episodes.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -11,6 +13,14 @@
 #include "util/subnormals.h"
 
 namespace kerb::env {
+
+namespace {
+// CarRacing's per-episode counts of how a track was lost, as the JSON names them.
+std::array<std::pair<const char*, const std::vector<int>*>, 3> car_counts(const EpisodeScores& s) {
+  return {{{"off_road_steps", &s.off_road_steps}, {"wrong_way_steps", &s.wrong_way_steps},
+           {"standing_steps", &s.standing_steps}}};
+}
+}  // namespace
 
 double EpisodeScores::mean() const {
   double s = 0;
@@ -65,11 +75,8 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
   j["returns"] = s.returns;
   j["lengths"] = s.lengths;
   const bool car = env == "carracing";
-  if (car) {
-    j["off_road_steps"] = s.off_road_steps;
-    j["wrong_way_steps"] = s.wrong_way_steps;
-    j["standing_steps"] = s.standing_steps;
-  }
+  if (car)
+    for (const auto& [key, steps] : car_counts(s)) j[key] = *steps;
   const ScoreDistribution d = s.distribution();
   j["distribution"] = {{"min", d.min}, {"q05", d.q05}, {"q25", d.q25}, {"median", d.median},
                        {"q75", d.q75}, {"q95", d.q95}, {"max", d.max}, {"iqm", d.iqm}};
@@ -80,11 +87,8 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
     w["return"] = s.returns[i];
     w["length"] = s.lengths[i];
     w["lap_finished"] = s.lap_finished[i];
-    if (car) {
-      w["off_road_steps"] = s.off_road_steps[i];
-      w["wrong_way_steps"] = s.wrong_way_steps[i];
-      w["standing_steps"] = s.standing_steps[i];
-    }
+    if (car)
+      for (const auto& [key, steps] : car_counts(s)) w[key] = (*steps)[i];
     j["worst"].push_back(w);
   }
   return j.dump(2) + "\n";
