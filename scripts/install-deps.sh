@@ -7,8 +7,9 @@ packages=(
   libbox2d-dev libeigen3-dev libopencv-dev libnlopt-cxx-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgif-dev zlib1g-dev libboost-dev
-  # oneDNN: the float convolutions' kernels
-  libdnnl-dev
+  # oneDNN: the float convolutions' kernels; its CMake config asks for OpenCL (its GPU runtime),
+  # whose headers and library link no package here pulls in without recommends
+  libdnnl-dev ocl-icd-opencl-dev
   # libmujoco-dev's CMake target names libqhull_r's include folder, which libqhull-dev provides.
   libmujoco-dev libqhull-dev libosmesa6-dev
   # the Python module (python/) and its tests
