@@ -197,7 +197,9 @@ TEST(CarRacingEnv, ReportsOffRoadWrongWayAndStandingSteps) {
   for (int t = 0; t < 8; ++t) {
     const EnvStep r = env.step(gas, o.data());
     EXPECT_FALSE(r.off_road || r.wrong_way) << t;
-    if (t >= 2) EXPECT_FALSE(r.standing) << t;
+    if (t >= 2) {
+      EXPECT_FALSE(r.standing) << t;
+    }
   }
   int off = 0;
   for (int t = 0; t < 150; ++t) {
