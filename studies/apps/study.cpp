@@ -5,6 +5,7 @@
 //   study tune FILE                                  NLopt (or random) search; trials.csv, best.yaml
 //   study run FILE --backend slurm [--detach]        the same through a Slurm job array
 //   study task TASKS [INDEX]                         one Slurm array task (what sbatch runs)
+//   study evals A.json B.json ... [--against X.json]  eval scores with CIs, paired over the same tracks
 // FILE is a path, or a bare name looked up in studies/ (study run adam_betas).
 #include <iostream>
 
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "ppo/config.h"
+#include "studies/evals.h"
 #include "studies/report.h"
 #include "studies/runner.h"
 #include "studies/slurm_backend.h"
@@ -54,11 +56,30 @@ int main(int argc, char** argv) {
   tune->add_option("--ppo-train", ppo_train, "the ppo-train binary (default: the one built beside study)");
   tune->add_option("--backend", backend, "local | slurm (default: the tuning file's backend, else local)")
       ->check(CLI::IsMember({"local", "slurm"}));
+  std::vector<std::string> eval_files, against;
+  double low = 750;
+  BootstrapOptions boot{20000, 0.95, 0};
+  auto* evals = app.add_subcommand("evals", "compare ppo-eval / dqn-eval --out files: scores with bootstrap CIs, and "
+                                            "paired differences over the same tracks");
+  evals->add_option("files", eval_files, "eval JSON files")->required()->check(CLI::ExistingFile);
+  evals->add_option("--against", against, "compare each file with these (default: with every earlier file)")
+      ->check(CLI::ExistingFile);
+  evals->add_option("--low", low, "a track scoring under this counts as lost")->capture_default_str();
+  evals->add_option("--reps", boot.reps, "bootstrap resamples")->check(CLI::Range(100, 10'000'000))->capture_default_str();
+  evals->add_option("--confidence", boot.confidence, "of the intervals")->check(CLI::Range(0.5, 0.9999))->capture_default_str();
+  evals->add_option("--seed", boot.seed, "of the bootstrap's resampling")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   std::cout.setf(std::ios::unitbuf);  // progress reaches a log file as it happens
   try {
     if (task->parsed()) return run_task(tasks_file, task_index, std::cout);
+    if (evals->parsed()) {
+      std::vector<EvalFile> files, baselines;
+      for (const auto& f : eval_files) files.push_back(load_eval(f));
+      for (const auto& f : against) baselines.push_back(load_eval(f));
+      std::cout << evals_report(files, baselines, low, boot);
+      return 0;
+    }
     const std::string self = self_path(argv[0]);
     if (tune->parsed()) {
       TuneSpec t = load_tune(file);
