@@ -57,22 +57,6 @@ PolicyHead::PolicyHead(const env::EnvSpec& spec, const std::string& distribution
 }
 
 void PolicyHead::sample(const float* row, const float* log_std, SamplingRng& rng, float* u) const {
-  if (discrete()) {
-    // Inverse CDF on one uniform draw; the last action takes what rounding leaves.
-    const double lse = log_sum_exp(row, dim_);
-    const double x = rng.uniform(rng.engine);
-    double acc = 0;
-    int k = dim_ - 1;
-    for (int j = 0; j < dim_; ++j) {
-      acc += std::exp(row[j] - lse);
-      if (x < acc) {
-        k = j;
-        break;
-      }
-    }
-    u[0] = static_cast<float>(k);
-    return;
-  }
   if (kind_ == PolicyKind::kBeta) {
     for (int j = 0; j < dim_; ++j) {
       double a, b;
@@ -82,7 +66,47 @@ void PolicyHead::sample(const float* row, const float* log_std, SamplingRng& rng
     }
     return;
   }
-  for (int j = 0; j < dim_; ++j) u[j] = row[j] + std::exp(log_std[j]) * rng.normal(rng.engine);
+  // One draw at a time, each used as it comes: what draw_noise and sample_from_noise split.
+  for (int j = 0; j < noise_width(); ++j) {
+    double z;
+    draw_noise_one(rng, z);
+    sample_one(row, log_std, j, z, u);
+  }
+}
+
+void PolicyHead::draw_noise(SamplingRng& rng, double* noise) const {
+  if (kind_ == PolicyKind::kBeta) throw std::logic_error("a Beta policy's draws depend on its row");
+  for (int j = 0; j < noise_width(); ++j) draw_noise_one(rng, noise[j]);
+}
+
+void PolicyHead::sample_from_noise(const float* row, const float* log_std, const double* noise, float* u) const {
+  if (kind_ == PolicyKind::kBeta) throw std::logic_error("a Beta policy's draws depend on its row");
+  for (int j = 0; j < noise_width(); ++j) sample_one(row, log_std, j, noise[j], u);
+}
+
+// A categorical sample takes one uniform, a Gaussian one standard normal per dimension (a float,
+// held exactly in the double).
+void PolicyHead::draw_noise_one(SamplingRng& rng, double& z) const {
+  z = discrete() ? rng.uniform(rng.engine) : static_cast<double>(rng.normal(rng.engine));
+}
+
+void PolicyHead::sample_one(const float* row, const float* log_std, int j, double z, float* u) const {
+  if (discrete()) {
+    // Inverse CDF on the uniform draw; the last action takes what rounding leaves.
+    const double lse = log_sum_exp(row, dim_);
+    double acc = 0;
+    int k = dim_ - 1;
+    for (int i = 0; i < dim_; ++i) {
+      acc += std::exp(row[i] - lse);
+      if (z < acc) {
+        k = i;
+        break;
+      }
+    }
+    u[0] = static_cast<float>(k);
+    return;
+  }
+  u[j] = row[j] + std::exp(log_std[j]) * static_cast<float>(z);
 }
 
 void PolicyHead::mode(const float* row, float* u) const {

@@ -206,6 +206,13 @@ class PolicyHead {
   int log_std_size() const { return gaussian() ? dim_ : 0; }
 
   void sample(const float* row, const float* log_std, SamplingRng& rng, float* u) const;
+  // Sampling in two halves, for a rollout whose envs are stepped on several threads: the random
+  // draws of one sample (noise_width() of them, taken from rng in the order sample() takes them),
+  // then the sample they make with a row. draw_noise then sample_from_noise is sample(), bit for
+  // bit. The Beta's draws depend on its row (rejection sampling), so it has none (width 0).
+  int noise_width() const { return kind_ == PolicyKind::kBeta ? 0 : discrete() ? 1 : dim_; }
+  void draw_noise(SamplingRng& rng, double* noise) const;
+  void sample_from_noise(const float* row, const float* log_std, const double* noise, float* u) const;
   void mode(const float* row, float* u) const;  // the deterministic action: argmax, the mean, or the Beta's mode
   // The env's action for a stored u: the index, or the squashed (clipped or tanh) u scaled from
   // [-1, 1] to the env's bounds. out holds action_width() floats.
@@ -233,6 +240,9 @@ class PolicyHead {
   }
 
  private:
+  void draw_noise_one(SamplingRng& rng, double& z) const;
+  void sample_one(const float* row, const float* log_std, int j, double z, float* u) const;
+
   PolicyKind kind_;
   bool beta_mode_;
   int dim_;

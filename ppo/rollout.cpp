@@ -76,47 +76,64 @@ void RolloutCollector::values_of(const std::uint8_t* rows, int n, ActorCritic& m
   for (int j = 0; j < n; ++j) out[j] = model.values()(j, 0);
 }
 
+bool RolloutCollector::lanes_possible(const ActorCritic& model) const {
+  return envs_->threads() >= 2 && N_ >= 2 && !norm_ && model.head().noise_width() > 0;
+}
+
 void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& out, long& global_step,
-                               std::vector<FinishedEpisode>& ended) {
+                               std::vector<FinishedEpisode>& ended, Batches batches, ActorCritic* replica) {
+  if (batches == Batches::kLanes) {
+    if (!replica || !lanes_possible(model)) throw std::logic_error("collect: lanes need a replica and lanes_possible()");
+    collect_lanes(model, *replica, rng, out);
+    // The bookkeeping in the single lane's order: reward scaling runs through the envs in turn,
+    // and the time-limit values are computed a step's envs together, as one batch.
+    const auto& lanes = lane_finals_;
+    std::size_t next[2] = {0, 0};
+    for (int t = 0; t < out.T; ++t) {
+      const std::size_t k0 = static_cast<std::size_t>(t) * N_;
+      record_step(t, steps_.data() + k0, out, global_step, ended);
+      if (truncated_envs_.empty()) continue;
+      const int n = static_cast<int>(truncated_envs_.size());
+      for (int j = 0; j < n; ++j) {
+        const int i = truncated_envs_[j], l = i < N_ / 2 ? 0 : 1;
+        const std::size_t r = next[l]++;
+        if (r >= lanes[l].env.size() || lanes[l].env[r] != i || lanes[l].step[r] != t)
+          throw std::logic_error("lanes: a time-limited step's final observation is missing");
+        std::memcpy(final_rows_.data() + j * ob_, lanes[l].rows.data() + r * ob_, ob_);
+      }
+      values_of(final_rows_.data(), n, model, final_values_.data());
+      for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = final_values_[j];
+    }
+    values_of(current_obs(), N_, model, out.last_values.data());
+    return;
+  }
   const PolicyHead& head = model.head();
   const int aw = head.action_width();
+  const int halves = batches == Batches::kHalves && N_ >= 2 ? 2 : 1;
   for (int t = 0; t < out.T; ++t) {
     const std::size_t k0 = static_cast<std::size_t>(t) * N_;
     std::uint8_t* obs_t = out.obs.data() + k0 * ob_;
     std::memcpy(obs_t, current_obs(), ob_ * N_);
     // The sampling policy on this step's observations: u, log p(u) and V for each env.
-    model.load_obs(obs_t, N_);
-    model.forward(false);
-    if (out.features.rows() > 0) out.features.middleRows(static_cast<Eigen::Index>(k0), N_) = model.policy_features();
-    for (int i = 0; i < N_; ++i) {
-      const float* row = model.policy_out().row(i).data();
-      float* u = out.actions.data() + (k0 + i) * aw;
-      head.sample(row, model.log_std().data(), rng, u);
-      head.env_action(u, env_actions_.data() + static_cast<std::size_t>(i) * aw);
-      out.logp[k0 + i] = static_cast<float>(head.log_prob(row, model.log_std().data(), u));
-      out.values[k0 + i] = model.values()(i, 0);
+    for (int h = 0; h < halves; ++h) {
+      const int first = halves == 1 ? 0 : h * (N_ / 2), m = halves == 1 ? N_ : h == 0 ? N_ / 2 : N_ - N_ / 2;
+      model.load_obs(obs_t + first * ob_, m);
+      model.forward(false);
+      if (out.features.rows() > 0)
+        out.features.middleRows(static_cast<Eigen::Index>(k0 + first), m) = model.policy_features();
+      for (int j = 0; j < m; ++j) {
+        const int i = first + j;
+        const float* row = model.policy_out().row(j).data();
+        float* u = out.actions.data() + (k0 + i) * aw;
+        head.sample(row, model.log_std().data(), rng, u);
+        head.env_action(u, env_actions_.data() + static_cast<std::size_t>(i) * aw);
+        out.logp[k0 + i] = static_cast<float>(head.log_prob(row, model.log_std().data(), u));
+        out.values[k0 + i] = model.values()(j, 0);
+      }
     }
     envs_->step(env_actions_.data());
     observe(true, true);
-    global_step += N_;
-    truncated_envs_.clear();
-    for (int i = 0; i < N_; ++i) {
-      const env::EnvStep& r = envs_->results()[i];
-      double rew = r.reward;
-      if (cfg_.scale_rewards) {
-        disc_ret_[i] = disc_ret_[i] * cfg_.gamma + r.reward;
-        ret_std_.update(disc_ret_[i]);
-        rew = r.reward / std::sqrt(ret_std_.var + 1e-8);
-      }
-      if (cfg_.reward_clip > 0) rew = std::clamp(rew, -cfg_.reward_clip, cfg_.reward_clip);
-      out.rewards[k0 + i] = static_cast<float>(rew);
-      out.terminated[k0 + i] = r.terminated;
-      out.truncated[k0 + i] = r.truncated && !r.terminated;
-      if (r.terminated || r.truncated) disc_ret_[i] = 0;
-      if (r.truncated && !r.terminated) truncated_envs_.push_back(i);
-      if (r.episode_done)
-        ended.push_back({global_step, i, r.episode_return, r.episode_length, r.lap_finished.value_or(false)});
-    }
+    record_step(t, envs_->results().data(), out, global_step, ended);
     if (!truncated_envs_.empty()) {  // V(final observation) for the time-limit bootstrap
       const int n = static_cast<int>(truncated_envs_.size());
       for (int j = 0; j < n; ++j) std::memcpy(final_rows_.data() + j * ob_, final_obs(truncated_envs_[j]), ob_);
@@ -125,6 +142,85 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
     }
   }
   values_of(current_obs(), N_, model, out.last_values.data());
+}
+
+void RolloutCollector::record_step(int t, const env::EnvStep* results, Rollout& out, long& global_step,
+                                   std::vector<FinishedEpisode>& ended) {
+  const std::size_t k0 = static_cast<std::size_t>(t) * N_;
+  global_step += N_;
+  truncated_envs_.clear();
+  for (int i = 0; i < N_; ++i) {
+    const env::EnvStep& r = results[i];
+    double rew = r.reward;
+    if (cfg_.scale_rewards) {
+      disc_ret_[i] = disc_ret_[i] * cfg_.gamma + r.reward;
+      ret_std_.update(disc_ret_[i]);
+      rew = r.reward / std::sqrt(ret_std_.var + 1e-8);
+    }
+    if (cfg_.reward_clip > 0) rew = std::clamp(rew, -cfg_.reward_clip, cfg_.reward_clip);
+    out.rewards[k0 + i] = static_cast<float>(rew);
+    out.terminated[k0 + i] = r.terminated;
+    out.truncated[k0 + i] = r.truncated && !r.terminated;
+    if (r.terminated || r.truncated) disc_ret_[i] = 0;
+    if (r.truncated && !r.terminated) truncated_envs_.push_back(i);
+    if (r.episode_done)
+      ended.push_back({global_step, i, r.episode_return, r.episode_length, r.lap_finished.value_or(false)});
+  }
+}
+
+// Lane l owns envs [l N/2, (l+1) N/2) for N even, the second lane one more for N odd, so its rows
+// of each step are contiguous in the rollout; lane 0 runs the model, lane 1 the replica holding a
+// copy of its parameters. The draws are taken for the whole rollout first, in the order the single
+// lane takes them (step by step, env by env).
+void RolloutCollector::collect_lanes(ActorCritic& model, ActorCritic& replica, SamplingRng& rng, Rollout& out) {
+  const PolicyHead& head = model.head();
+  const int aw = head.action_width(), nw = head.noise_width();
+  const std::size_t rows = static_cast<std::size_t>(out.T) * N_;
+  noise_.resize(rows * nw);
+  steps_.resize(rows);
+  for (std::size_t k = 0; k < rows; ++k) head.draw_noise(rng, noise_.data() + k * nw);
+  const auto p = model.params();
+  std::copy(p.begin(), p.end(), replica.params().begin());
+  std::exception_ptr error[2];
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+  for (int l = 0; l < 2; ++l) {
+    try {
+      ActorCritic& net = l == 0 ? model : replica;
+      LaneFinals& finals = lane_finals_[l];
+      finals.rows.clear(), finals.step.clear(), finals.env.clear();
+      const int first = l == 0 ? 0 : N_ / 2, m = l == 0 ? N_ / 2 : N_ - N_ / 2;
+      for (int t = 0; t < out.T; ++t) {
+        const std::size_t k0 = static_cast<std::size_t>(t) * N_ + first;
+        std::uint8_t* obs_t = out.obs.data() + k0 * ob_;
+        std::memcpy(obs_t, envs_->obs() + first * ob_, ob_ * m);
+        net.load_obs(obs_t, m);
+        net.forward(false);
+        if (out.features.rows() > 0) out.features.middleRows(static_cast<Eigen::Index>(k0), m) = net.policy_features();
+        for (int j = 0; j < m; ++j) {
+          const float* row = net.policy_out().row(j).data();
+          float* u = out.actions.data() + (k0 + j) * aw;
+          head.sample_from_noise(row, net.log_std().data(), noise_.data() + (k0 + j) * nw, u);
+          head.env_action(u, env_actions_.data() + static_cast<std::size_t>(first + j) * aw);
+          out.logp[k0 + j] = static_cast<float>(head.log_prob(row, net.log_std().data(), u));
+          out.values[k0 + j] = net.values()(j, 0);
+        }
+        for (int j = 0; j < m; ++j) {
+          const int i = first + j;
+          envs_->step_env(i, env_actions_.data() + static_cast<std::size_t>(i) * aw);
+          const env::EnvStep& r = envs_->results()[i];
+          steps_[k0 + j] = r;
+          if (r.truncated && !r.terminated) {
+            finals.rows.insert(finals.rows.end(), envs_->final_obs(i), envs_->final_obs(i) + ob_);
+            finals.step.push_back(t), finals.env.push_back(i);
+          }
+        }
+      }
+    } catch (...) {
+      error[l] = std::current_exception();
+    }
+  }
+  for (const auto& e : error)
+    if (e) std::rethrow_exception(e);
 }
 
 void RolloutCollector::save_reward_scaling(std::ostream& out) const {

@@ -56,8 +56,21 @@ class RolloutCollector {
   const ObsNormalizer* obs_normalizer() const { return norm_.get(); }
 
   void reset(std::uint64_t seed);  // a fresh run: seeds the envs, counts the first observations
+  // How collect runs the policy at each step. kOneBatch: on every env's observation as one batch.
+  // kHalves: on each half of the envs (the first N/2, then the rest) as its own batch, one after
+  // the other. kLanes: the halves on two threads, each running the policy on its own envs and
+  // stepping them, with no barrier between steps; the second half runs on a replica (a network of
+  // the model's architecture whose parameters collect overwrites). kLanes computes what kHalves
+  // computes, bit for bit; kOneBatch differs from both in rounding only (a GEMM's rounding depends
+  // on its batch).
+  enum class Batches { kOneBatch, kHalves, kLanes };
   // T steps of every env with the model's sampling policy; global_step advances by N per step.
-  void collect(ActorCritic& model, SamplingRng& rng, Rollout& out, long& global_step, std::vector<FinishedEpisode>& ended);
+  void collect(ActorCritic& model, SamplingRng& rng, Rollout& out, long& global_step, std::vector<FinishedEpisode>& ended,
+               Batches batches = Batches::kOneBatch, ActorCritic* replica = nullptr);
+  // Whether kLanes can run: two env threads, at least two envs, no observation normaliser (it
+  // counts observations in env order) and a policy whose draws do not depend on its output (not
+  // the Beta).
+  bool lanes_possible(const ActorCritic& model) const;
   // The observations the learner sees now (normalised when norm_obs is set), N rows.
   const std::uint8_t* current_obs() const { return norm_ ? norm_obs_.data() : envs_->obs(); }
 
@@ -74,6 +87,10 @@ class RolloutCollector {
   void observe(bool after_step, bool count);
   const std::uint8_t* final_obs(int i) const { return norm_ ? norm_final_.data() + ob_ * i : envs_->final_obs(i); }
   void values_of(const std::uint8_t* rows, int n, ActorCritic& model, float* out);
+  void collect_lanes(ActorCritic& model, ActorCritic& replica, SamplingRng& rng, Rollout& out);
+  // Step t's rewards (scaled in env order), flags and ended episodes from the envs' results; the
+  // time-limited envs are left in truncated_envs_, their final observations' values to fill.
+  void record_step(int t, const env::EnvStep* results, Rollout& out, long& global_step, std::vector<FinishedEpisode>& ended);
 
   PpoConfig cfg_;
   std::unique_ptr<env::VectorEnv> envs_;
@@ -91,6 +108,14 @@ class RolloutCollector {
   std::vector<int> truncated_envs_;  // this step's time-limited envs, their final observations and values
   std::vector<std::uint8_t> final_rows_;
   std::vector<float> final_values_;
+  // Lanes: the rollout's draws, every step's results, and per lane the final observations of the
+  // time-limited steps (env order within a step) with their (step, env).
+  std::vector<double> noise_;
+  std::vector<env::EnvStep> steps_;
+  struct LaneFinals {
+    std::vector<std::uint8_t> rows;
+    std::vector<int> step, env;
+  } lane_finals_[2];
 };
 
 }  // namespace kerb::ppo

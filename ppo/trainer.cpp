@@ -169,7 +169,10 @@ struct Trainer::Impl {
       for (float& ls : model->log_std()) ls = v;
     }
     std::vector<FinishedEpisode> ended;
-    collector->collect(*model, rng, *rollout, counters.global_step, ended);
+    // On two threads each runs the policy on half of the envs and steps them: no barrier per step.
+    const bool lanes = replica && collector->lanes_possible(*model);
+    collector->collect(*model, rng, *rollout, counters.global_step, ended,
+                       lanes ? RolloutCollector::Batches::kLanes : RolloutCollector::Batches::kOneBatch, replica.get());
     for (const FinishedEpisode& e : ended) {
       ++counters.episodes;
       recent.push_back(e.ret);

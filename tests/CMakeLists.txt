@@ -49,6 +49,7 @@ add_executable(kerb_ppo_tests
   unit/ppo/test_obs_normalizer.cpp
   unit/ppo/test_plasticity.cpp
   unit/ppo/test_actor_critic.cpp
+  unit/ppo/test_rollout.cpp
 )
 target_link_libraries(kerb_ppo_tests PRIVATE kerb_ppo kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_ppo_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -59,22 +59,28 @@ void VectorEnv::reset(std::uint64_t seed) {
 }
 
 void VectorEnv::step(const float* actions) {
-  const std::size_t ob = spec().obs_bytes();
   actions_ = actions;
-  const std::function<void(int)> job = [&](int i) {
-    std::uint8_t* o = obs_.data() + i * ob;
-    const float* a = actions_ + i * action_width_;
-    EnvStep r = envs_[i]->step(a, o);
-    since_reset_[i].insert(since_reset_[i].end(), a, a + action_width_);
-    if (r.terminated || r.truncated) {
-      std::memcpy(final_obs_.data() + i * ob, o, ob);
-      ++episodes_[i];
-      since_reset_[i].clear();
-      envs_[i]->reset(episode_seed(i), o);
-    }
-    results_[i] = r;
-  };
+  const std::function<void(int)> job = [&](int i) { step_one(i, actions_ + i * action_width_); };
   run(job);
+}
+
+void VectorEnv::step_env(int i, const float* action) {
+  const util::IeeeSubnormals physics_mode;
+  step_one(i, action);
+}
+
+void VectorEnv::step_one(int i, const float* a) {
+  const std::size_t ob = spec().obs_bytes();
+  std::uint8_t* o = obs_.data() + i * ob;
+  EnvStep r = envs_[i]->step(a, o);
+  since_reset_[i].insert(since_reset_[i].end(), a, a + action_width_);
+  if (r.terminated || r.truncated) {
+    std::memcpy(final_obs_.data() + i * ob, o, ob);
+    ++episodes_[i];
+    since_reset_[i].clear();
+    envs_[i]->reset(episode_seed(i), o);
+  }
+  results_[i] = r;
 }
 
 void VectorEnv::save_state(std::ostream& out) const {

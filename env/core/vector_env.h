@@ -30,6 +30,10 @@ class VectorEnv {
   void reset(std::uint64_t seed);
   // actions: num_envs x action width (action_dim, or 1 for discrete), row-major.
   void step(const float* actions);
+  // Steps env i alone, as step() steps each env (auto-reset, final observation, results()[i]).
+  // Steps of different envs may run on different threads at once; each env on one thread at a time.
+  void step_env(int i, const float* action);
+  int threads() const { return threads_; }
 
   int size() const { return n_; }
   const EnvSpec& spec() const { return envs_[0]->spec(); }
@@ -45,6 +49,7 @@ class VectorEnv {
 
  private:
   void run(const std::function<void(int)>& job);
+  void step_one(int i, const float* action);
 
   int n_, threads_;
   std::vector<std::unique_ptr<Env>> envs_;
