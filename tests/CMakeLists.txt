@@ -30,8 +30,8 @@ add_executable(kerb_optim_tests
 target_link_libraries(kerb_optim_tests PRIVATE kerb_optim kerb_flags GTest::gtest_main)
 gtest_discover_tests(kerb_optim_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(kerb_util_tests unit/util/test_binary_io.cpp unit/util/test_csv_table.cpp)
-target_link_libraries(kerb_util_tests PRIVATE kerb_util kerb_flags GTest::gtest_main)
+add_executable(kerb_util_tests unit/util/test_binary_io.cpp unit/util/test_csv_table.cpp unit/util/test_run_files.cpp)
+target_link_libraries(kerb_util_tests PRIVATE kerb_util kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 gtest_discover_tests(kerb_util_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(kerb_nn_tests unit/nn/test_layers.cpp unit/nn/test_weights.cpp)

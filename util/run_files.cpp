@@ -61,14 +61,16 @@ void write_run_json(const std::string& dir, const std::string& command, const st
   json += std::string("  \"dirty\": ") + (source_dirty() ? "true" : "false") + ",\n";
   json += "  \"versions\": " + versions_json() + ",\n";
   json += fmt::format("  \"model\": \"{}\",\n", model_description);
+  json += fmt::format("  \"cpu\": \"{}\",\n", cpu_model());
   json += fmt::format("  \"hardware_threads\": {}\n}}\n", std::thread::hardware_concurrency());
   write_file_atomic(dir + "/run.json", json);
 }
 
 void append_resume(const std::string& dir, const std::string& command, long update, long step) {
   append_line(dir + "/resumes.jsonl",
-              fmt::format("{{\"command\": \"{}\", \"commit\": \"{}\", \"dirty\": {}, \"update\": {}, \"step\": {}}}\n",
-                          command, source_commit(), source_dirty() ? "true" : "false", update, step));
+              fmt::format("{{\"command\": \"{}\", \"commit\": \"{}\", \"dirty\": {}, \"cpu\": \"{}\", \"update\": {}, "
+                          "\"step\": {}}}\n",
+                          command, source_commit(), source_dirty() ? "true" : "false", cpu_model(), update, step));
 }
 
 std::string eval_row(long update, long step, const std::vector<double>& returns, double lap_rate) {
