@@ -76,6 +76,16 @@ void RolloutCollector::values_of(const std::uint8_t* rows, int n, ActorCritic& m
   for (int j = 0; j < n; ++j) out[j] = model.values()(j, 0);
 }
 
+namespace {
+
+// The envs of half h of n: [0, n/2) and [n/2, n).
+struct EnvRange {
+  int first, count;
+};
+EnvRange half_of(int n, int h) { return h == 0 ? EnvRange{0, n / 2} : EnvRange{n / 2, n - n / 2}; }
+
+}  // namespace
+
 bool RolloutCollector::lanes_possible(const ActorCritic& model) const {
   return envs_->threads() >= 2 && N_ >= 2 && !norm_ && model.head().noise_width() > 0;
 }
@@ -85,26 +95,7 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
   if (batches == Batches::kLanes) {
     if (!replica || !lanes_possible(model)) throw std::logic_error("collect: lanes need a replica and lanes_possible()");
     collect_lanes(model, *replica, rng, out);
-    // The bookkeeping in the single lane's order: reward scaling runs through the envs in turn,
-    // and the time-limit values are computed a step's envs together, as one batch.
-    const auto& lanes = lane_finals_;
-    std::size_t next[2] = {0, 0};
-    for (int t = 0; t < out.T; ++t) {
-      const std::size_t k0 = static_cast<std::size_t>(t) * N_;
-      record_step(t, steps_.data() + k0, out, global_step, ended);
-      if (truncated_envs_.empty()) continue;
-      const int n = static_cast<int>(truncated_envs_.size());
-      for (int j = 0; j < n; ++j) {
-        const int i = truncated_envs_[j], l = i < N_ / 2 ? 0 : 1;
-        const std::size_t r = next[l]++;
-        if (r >= lanes[l].env.size() || lanes[l].env[r] != i || lanes[l].step[r] != t)
-          throw std::logic_error("lanes: a time-limited step's final observation is missing");
-        std::memcpy(final_rows_.data() + j * ob_, lanes[l].rows.data() + r * ob_, ob_);
-      }
-      values_of(final_rows_.data(), n, model, final_values_.data());
-      for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = final_values_[j];
-    }
-    values_of(current_obs(), N_, model, out.last_values.data());
+    record_lanes(model, out, global_step, ended);
     return;
   }
   const PolicyHead& head = model.head();
@@ -116,7 +107,7 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
     std::memcpy(obs_t, current_obs(), ob_ * N_);
     // The sampling policy on this step's observations: u, log p(u) and V for each env.
     for (int h = 0; h < halves; ++h) {
-      const int first = halves == 1 ? 0 : h * (N_ / 2), m = halves == 1 ? N_ : h == 0 ? N_ / 2 : N_ - N_ / 2;
+      const auto [first, m] = halves == 1 ? EnvRange{0, N_} : half_of(N_, h);
       model.load_obs(obs_t + first * ob_, m);
       model.forward(false);
       if (out.features.rows() > 0)
@@ -188,7 +179,7 @@ void RolloutCollector::collect_lanes(ActorCritic& model, ActorCritic& replica, S
       ActorCritic& net = l == 0 ? model : replica;
       LaneFinals& finals = lane_finals_[l];
       finals.rows.clear(), finals.step.clear(), finals.env.clear();
-      const int first = l == 0 ? 0 : N_ / 2, m = l == 0 ? N_ / 2 : N_ - N_ / 2;
+      const auto [first, m] = half_of(N_, l);
       for (int t = 0; t < out.T; ++t) {
         const std::size_t k0 = static_cast<std::size_t>(t) * N_ + first;
         std::uint8_t* obs_t = out.obs.data() + k0 * ob_;
@@ -221,6 +212,29 @@ void RolloutCollector::collect_lanes(ActorCritic& model, ActorCritic& replica, S
   }
   for (const auto& e : error)
     if (e) std::rethrow_exception(e);
+}
+
+// The lanes' steps recorded in the one-thread order: reward scaling runs through the envs in turn,
+// and the time-limit values are computed for a step's envs together, as one batch.
+void RolloutCollector::record_lanes(ActorCritic& model, Rollout& out, long& global_step, std::vector<FinishedEpisode>& ended) {
+  std::size_t next[2] = {0, 0};
+  for (int t = 0; t < out.T; ++t) {
+    const std::size_t k0 = static_cast<std::size_t>(t) * N_;
+    record_step(t, steps_.data() + k0, out, global_step, ended);
+    if (truncated_envs_.empty()) continue;
+    const int n = static_cast<int>(truncated_envs_.size());
+    for (int j = 0; j < n; ++j) {
+      const int i = truncated_envs_[j], l = i < half_of(N_, 1).first ? 0 : 1;
+      const LaneFinals& lane = lane_finals_[l];
+      const std::size_t r = next[l]++;
+      if (r >= lane.env.size() || lane.env[r] != i || lane.step[r] != t)
+        throw std::logic_error("lanes: a time-limited step's final observation is missing");
+      std::memcpy(final_rows_.data() + j * ob_, lane.rows.data() + r * ob_, ob_);
+    }
+    values_of(final_rows_.data(), n, model, final_values_.data());
+    for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = final_values_[j];
+  }
+  values_of(current_obs(), N_, model, out.last_values.data());
 }
 
 void RolloutCollector::save_reward_scaling(std::ostream& out) const {
