@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "ppo/evaluate.h"
+#include "ppo/nn/threads.h"
 #include "util/binary_io.h"
 
 namespace kerb::ppo {
@@ -84,6 +85,19 @@ struct EnvRange {
 };
 EnvRange half_of(int n, int h) { return h == 0 ? EnvRange{0, n / 2} : EnvRange{n / 2, n - n / 2}; }
 
+// A lane computes its half's layers on its own thread, and the blocking of a GEMM (so its
+// rounding) depends on the threads it is given; the halves on one thread compute the same way.
+class OneComputeThread {
+ public:
+  explicit OneComputeThread(int restore) : restore_(restore) { nn::set_compute_threads(1); }
+  ~OneComputeThread() { nn::set_compute_threads(restore_); }
+  OneComputeThread(const OneComputeThread&) = delete;
+  OneComputeThread& operator=(const OneComputeThread&) = delete;
+
+ private:
+  int restore_;
+};
+
 }  // namespace
 
 bool RolloutCollector::lanes_possible(const ActorCritic& model) const {
@@ -109,7 +123,12 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
     for (int h = 0; h < halves; ++h) {
       const auto [first, m] = halves == 1 ? EnvRange{0, N_} : half_of(N_, h);
       model.load_obs(obs_t + first * ob_, m);
-      model.forward(false);
+      if (halves == 1) {
+        model.forward(false);
+      } else {
+        const OneComputeThread one(cfg_.threads);
+        model.forward(false);
+      }
       if (out.features.rows() > 0)
         out.features.middleRows(static_cast<Eigen::Index>(k0 + first), m) = model.policy_features();
       for (int j = 0; j < m; ++j) {

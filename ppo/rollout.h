@@ -58,7 +58,7 @@ class RolloutCollector {
   void reset(std::uint64_t seed);  // a fresh run: seeds the envs, counts the first observations
   // How collect runs the policy at each step. kOneBatch: on every env's observation as one batch.
   // kHalves: on each half of the envs (the first N/2, then the rest) as its own batch, one after
-  // the other. kLanes: the halves on two threads, each running the policy on its own envs and
+  // the other, each on one compute thread. kLanes: the halves on two threads, each running the policy on its own envs and
   // stepping them, with no barrier between steps; the second half runs on a replica (a network of
   // the model's architecture whose parameters collect overwrites). kLanes computes what kHalves
   // computes, bit for bit; kOneBatch differs from both in rounding only (a GEMM's rounding depends
