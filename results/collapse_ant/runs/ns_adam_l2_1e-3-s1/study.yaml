@@ -12,7 +12,9 @@ friction_change_every: 0
 friction_low: 0.02
 friction_high: 2
 no_progress_steps: 0
+wrong_way_steps: 0
 grass_penalty: 0
+progress_plane: 0
 rollout_steps: 2048
 epochs: 10
 minibatches: 16
@@ -31,7 +33,10 @@ reward_clip: 0
 norm_obs: false
 obs_clip: 10
 distribution: gaussian
+beta_action: mean
 log_std_init: 0
+log_std_schedule: learned
+log_std_final: -1.6
 trunk: mlp
 cnn_width: 0.5
 hidden: 256
