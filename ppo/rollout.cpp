@@ -144,14 +144,19 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
     envs_->step(env_actions_.data());
     observe(true, true);
     record_step(t, envs_->results().data(), out, global_step, ended);
-    if (!truncated_envs_.empty()) {  // V(final observation) for the time-limit bootstrap
-      const int n = static_cast<int>(truncated_envs_.size());
-      for (int j = 0; j < n; ++j) std::memcpy(final_rows_.data() + j * ob_, final_obs(truncated_envs_[j]), ob_);
-      values_of(final_rows_.data(), n, model, final_values_.data());
-      for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = final_values_[j];
-    }
+    for (std::size_t j = 0; j < truncated_envs_.size(); ++j)
+      std::memcpy(final_rows_.data() + j * ob_, final_obs(truncated_envs_[j]), ob_);
+    bootstrap_truncated(model, out, k0);
   }
   values_of(current_obs(), N_, model, out.last_values.data());
+}
+
+// V(final observation) of this step's time-limited envs, whose rows are in final_rows_, as one batch.
+void RolloutCollector::bootstrap_truncated(ActorCritic& model, Rollout& out, std::size_t k0) {
+  if (truncated_envs_.empty()) return;
+  const int n = static_cast<int>(truncated_envs_.size());
+  values_of(final_rows_.data(), n, model, final_values_.data());
+  for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = final_values_[j];
 }
 
 void RolloutCollector::record_step(int t, const env::EnvStep* results, Rollout& out, long& global_step,
@@ -202,7 +207,7 @@ void RolloutCollector::collect_lanes(ActorCritic& model, ActorCritic& replica, S
       for (int t = 0; t < out.T; ++t) {
         const std::size_t k0 = static_cast<std::size_t>(t) * N_ + first;
         std::uint8_t* obs_t = out.obs.data() + k0 * ob_;
-        std::memcpy(obs_t, envs_->obs() + first * ob_, ob_ * m);
+        std::memcpy(obs_t, current_obs() + first * ob_, ob_ * m);
         net.load_obs(obs_t, m);
         net.forward(false);
         if (out.features.rows() > 0) out.features.middleRows(static_cast<Eigen::Index>(k0), m) = net.policy_features();
@@ -240,9 +245,7 @@ void RolloutCollector::record_lanes(ActorCritic& model, Rollout& out, long& glob
   for (int t = 0; t < out.T; ++t) {
     const std::size_t k0 = static_cast<std::size_t>(t) * N_;
     record_step(t, steps_.data() + k0, out, global_step, ended);
-    if (truncated_envs_.empty()) continue;
-    const int n = static_cast<int>(truncated_envs_.size());
-    for (int j = 0; j < n; ++j) {
+    for (std::size_t j = 0; j < truncated_envs_.size(); ++j) {
       const int i = truncated_envs_[j], l = i < half_of(N_, 1).first ? 0 : 1;
       const LaneFinals& lane = lane_finals_[l];
       const std::size_t r = next[l]++;
@@ -250,8 +253,7 @@ void RolloutCollector::record_lanes(ActorCritic& model, Rollout& out, long& glob
         throw std::logic_error("lanes: a time-limited step's final observation is missing");
       std::memcpy(final_rows_.data() + j * ob_, lane.rows.data() + r * ob_, ob_);
     }
-    values_of(final_rows_.data(), n, model, final_values_.data());
-    for (int j = 0; j < n; ++j) out.final_values[k0 + truncated_envs_[j]] = final_values_[j];
+    bootstrap_truncated(model, out, k0);
   }
   values_of(current_obs(), N_, model, out.last_values.data());
 }

@@ -88,6 +88,7 @@ class RolloutCollector {
   const std::uint8_t* final_obs(int i) const { return norm_ ? norm_final_.data() + ob_ * i : envs_->final_obs(i); }
   void values_of(const std::uint8_t* rows, int n, ActorCritic& model, float* out);
   void collect_lanes(ActorCritic& model, ActorCritic& replica, SamplingRng& rng, Rollout& out);
+  void bootstrap_truncated(ActorCritic& model, Rollout& out, std::size_t k0);
   void record_lanes(ActorCritic& model, Rollout& out, long& global_step, std::vector<FinishedEpisode>& ended);
   // Step t's rewards (scaled in env order), flags and ended episodes from the envs' results; the
   // time-limited envs are left in truncated_envs_, their final observations' values to fill.
