@@ -3,7 +3,7 @@
 # point and the base config on 3 fresh seeds. Subplex over the learning rate, Adam's betas and the
 # clip range; collapse-aware objective. Run: study tune tune_carracing
 # A point's two seeds train side by side, one core each (workers: 2): ~3.5 hours on a free 2-core
-# machine, resumable from trials.csv across sessions.
+# machine, resumable from trials.csv after an interruption.
 name: tune_carracing
 base: {env: carracing, continuous: true, lr_schedule: constant, beta1: 0.9, beta2: 0.999}
 search:
