@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "env/core/data_dir.h"
 #include "env/mujoco/locomotion.h"
 #include "util/config_registry.h"
@@ -14,6 +17,8 @@ namespace {
 bool listed(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
+
+std::string joined(const std::vector<std::string>& names) { return fmt::format("{}", fmt::join(names, ", ")); }
 
 // The config holds a task's canonical name only, so run directories and study files name it one way.
 bool is_locomotion(const std::string& env) { return listed(env::locomotion_task_names(), env); }
@@ -98,11 +103,11 @@ void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string&
   registry().apply_yaml_text(cfg, text, source);
 }
 
-std::vector<std::string> recipe_names() { return {"cleanrl", "dohare"}; }
+std::vector<std::string> recipe_names() { return {"cleanrl", "dohare", "carracing_4m"}; }
 
 std::string recipe_path(const std::string& name) {
   if (!listed(recipe_names(), name))
-    throw std::invalid_argument("unknown recipe '" + name + "'; the recipes are cleanrl, dohare");
+    throw std::invalid_argument("unknown recipe '" + name + "'; the recipes are " + joined(recipe_names()));
   return env::data_dir(env::DataKind::kRecipes) + "/" + name + ".yaml";
 }
 
@@ -110,7 +115,7 @@ std::string resolve_config_path(const std::string& arg) {
   std::error_code ec;
   if (std::filesystem::exists(arg, ec)) return arg;
   if (listed(recipe_names(), arg)) return recipe_path(arg);
-  throw std::invalid_argument("cannot open config file '" + arg + "' (nor is it a recipe: cleanrl, dohare)");
+  throw std::invalid_argument("cannot open config file '" + arg + "' (nor is it a recipe: " + joined(recipe_names()) + ")");
 }
 
 void apply_yaml_file(PpoConfig& cfg, const std::string& path) { registry().apply_yaml_file(cfg, path); }
@@ -159,7 +164,8 @@ void validate(const PpoConfig& c) {
   need(c.log_std_schedule == "learned" || c.log_std_schedule == "linear", "log_std_schedule", "must be learned or linear");
   need(c.log_std_final > -10 && c.log_std_final < 3, "log_std_final", "must be in (-10, 3)");
   need(log_std_learned(c) || (c.distribution != "beta" && (c.continuous || c.env != "carracing")),
-       "log_std_schedule", "linear needs a Gaussian policy (continuous actions, distribution gaussian or tanh_gaussian)");
+       "log_std_schedule", "linear needs a Gaussian policy (continuous actions, distribution gaussian or tanh_gaussian); "
+       "with another policy set log_std_schedule=learned");
   need(c.trunk == "nature" || c.trunk == "mlp", "trunk", "must be nature or mlp");
   need(c.activation == "tanh" || c.activation == "relu", "activation", "must be tanh or relu");
   need(c.init == "orthogonal" || c.init == "lecun", "init", "must be orthogonal or lecun");
@@ -214,6 +220,14 @@ PpoConfig defaults_for(const std::string& env, bool continuous) {
     c.lr = 3e-4;
     c.eval_episodes = 10;
     c.checkpoint_every = 100'000;
+  }
+  if (env == "carracing" && continuous) {
+    // The main job: a longer horizon (a spin costs every tile left, which gamma 0.99 hardly sees)
+    // and the Gaussian's noise annealed to sigma 0.14 instead of learned (it stayed near 0.5, so the
+    // car was trained under much more noise than the deterministic policy that is scored drives with).
+    c.gamma = 0.995;
+    c.log_std_schedule = "linear";
+    c.log_std_final = -2.0;
   }
   if (env == "pendulum") {  // shortened rollouts with more envs
     c.num_envs = 8;

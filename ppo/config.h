@@ -105,10 +105,11 @@ void validate(const PpoConfig& cfg);
 inline bool log_std_learned(const PpoConfig& cfg) { return cfg.log_std_schedule == "learned"; }
 // The resolved config as YAML (what --print-config prints and config.yaml stores).
 std::string to_yaml(const PpoConfig& cfg);
-// Defaults per task: pendulum and the MuJoCo tasks get MLP recipes.
+// Defaults per task: pendulum and the MuJoCo tasks get MLP recipes; continuous CarRacing (the main
+// job) gamma 0.995 and the Gaussian's log std annealed to -2 instead of learned.
 PpoConfig defaults_for(const std::string& env, bool continuous = true);
 
-// Named recipes: YAML files in ppo/recipes/ (cleanrl, dohare), found as env/core/data_dir.h says.
+// Named recipes: YAML files in ppo/recipes/ (cleanrl, dohare, carracing_4m), found as env/core/data_dir.h says.
 std::vector<std::string> recipe_names();
 // The file of a recipe; throws naming the known recipes for an unknown one.
 std::string recipe_path(const std::string& name);

@@ -104,6 +104,22 @@ bool RolloutCollector::lanes_possible(const ActorCritic& model) const {
   return envs_->threads() >= 2 && N_ >= 2 && !norm_ && model.head().noise_width() > 0;
 }
 
+void RolloutCollector::act(const ActorCritic& net, int first, int m, std::size_t row0, SamplingRng* rng, Rollout& out) {
+  const PolicyHead& head = net.head();
+  const int aw = head.action_width(), nw = head.noise_width();
+  if (out.features.rows() > 0) out.features.middleRows(static_cast<Eigen::Index>(row0), m) = net.policy_features();
+  for (int j = 0; j < m; ++j) {
+    const std::size_t k = row0 + j;
+    const float* row = net.policy_out().row(j).data();
+    float* u = out.actions.data() + k * aw;
+    if (rng) head.sample(row, net.log_std().data(), *rng, u);
+    else head.sample_from_noise(row, net.log_std().data(), noise_.data() + k * nw, u);
+    head.env_action(u, env_actions_.data() + static_cast<std::size_t>(first + j) * aw);
+    out.logp[k] = static_cast<float>(head.log_prob(row, net.log_std().data(), u));
+    out.values[k] = net.values()(j, 0);
+  }
+}
+
 void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& out, long& global_step,
                                std::vector<FinishedEpisode>& ended, Batches batches, ActorCritic* replica) {
   if (batches == Batches::kLanes) {
@@ -112,8 +128,6 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
     record_lanes(model, out, global_step, ended);
     return;
   }
-  const PolicyHead& head = model.head();
-  const int aw = head.action_width();
   const int halves = batches == Batches::kHalves && N_ >= 2 ? 2 : 1;
   for (int t = 0; t < out.T; ++t) {
     const std::size_t k0 = static_cast<std::size_t>(t) * N_;
@@ -129,17 +143,7 @@ void RolloutCollector::collect(ActorCritic& model, SamplingRng& rng, Rollout& ou
         const OneComputeThread one(cfg_.threads);
         model.forward(false);
       }
-      if (out.features.rows() > 0)
-        out.features.middleRows(static_cast<Eigen::Index>(k0 + first), m) = model.policy_features();
-      for (int j = 0; j < m; ++j) {
-        const int i = first + j;
-        const float* row = model.policy_out().row(j).data();
-        float* u = out.actions.data() + (k0 + i) * aw;
-        head.sample(row, model.log_std().data(), rng, u);
-        head.env_action(u, env_actions_.data() + static_cast<std::size_t>(i) * aw);
-        out.logp[k0 + i] = static_cast<float>(head.log_prob(row, model.log_std().data(), u));
-        out.values[k0 + i] = model.values()(j, 0);
-      }
+      act(model, first, m, k0 + first, &rng, out);
     }
     envs_->step(env_actions_.data());
     observe(true, true);
@@ -210,15 +214,7 @@ void RolloutCollector::collect_lanes(ActorCritic& model, ActorCritic& replica, S
         std::memcpy(obs_t, current_obs() + first * ob_, ob_ * m);
         net.load_obs(obs_t, m);
         net.forward(false);
-        if (out.features.rows() > 0) out.features.middleRows(static_cast<Eigen::Index>(k0), m) = net.policy_features();
-        for (int j = 0; j < m; ++j) {
-          const float* row = net.policy_out().row(j).data();
-          float* u = out.actions.data() + (k0 + j) * aw;
-          head.sample_from_noise(row, net.log_std().data(), noise_.data() + (k0 + j) * nw, u);
-          head.env_action(u, env_actions_.data() + static_cast<std::size_t>(first + j) * aw);
-          out.logp[k0 + j] = static_cast<float>(head.log_prob(row, net.log_std().data(), u));
-          out.values[k0 + j] = net.values()(j, 0);
-        }
+        act(net, first, m, k0, nullptr, out);
         for (int j = 0; j < m; ++j) {
           const int i = first + j;
           envs_->step_env(i, env_actions_.data() + static_cast<std::size_t>(i) * aw);

@@ -87,6 +87,10 @@ class RolloutCollector {
   void observe(bool after_step, bool count);
   const std::uint8_t* final_obs(int i) const { return norm_ ? norm_final_.data() + ob_ * i : envs_->final_obs(i); }
   void values_of(const std::uint8_t* rows, int n, ActorCritic& model, float* out);
+  // The sampling policy's actions, log-probs and values (and features, when kept) for envs
+  // [first, first + m), whose rows of net's last forward pass are 0..m-1 and whose rollout rows
+  // start at row0; drawn from rng, or from the pre-drawn noise_ when rng is null.
+  void act(const ActorCritic& net, int first, int m, std::size_t row0, SamplingRng* rng, Rollout& out);
   void collect_lanes(ActorCritic& model, ActorCritic& replica, SamplingRng& rng, Rollout& out);
   void bootstrap_truncated(ActorCritic& model, Rollout& out, std::size_t k0);
   void record_lanes(ActorCritic& model, Rollout& out, long& global_step, std::vector<FinishedEpisode>& ended);

@@ -12,6 +12,10 @@ description: >-
 base:
   env: carracing
   continuous: true
+  # the main job's defaults when these runs were made (before gamma 0.995 and the annealed log std)
+  gamma: 0.99
+  log_std_schedule: learned
+  log_std_final: -1.6
   optimizer: adam_ppo
   lr_schedule: constant
 configs:

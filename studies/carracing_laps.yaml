@@ -13,6 +13,10 @@ description: >-
 base:
   env: carracing
   continuous: true
+  # the main job's defaults when these runs were made (before gamma 0.995 and the annealed log std)
+  gamma: 0.99
+  log_std_schedule: learned
+  log_std_final: -1.6
 configs:
   - {name: gaussian}
   # gamma 0.995: the worst tracks are lost to a spin or an overshot corner after which the car

@@ -5,7 +5,9 @@
 # A point's two seeds train side by side, one core each (workers: 2): ~3.5 hours on a free 2-core
 # machine, resumable from trials.csv after an interruption.
 name: tune_carracing
-base: {env: carracing, continuous: true, lr_schedule: constant, beta1: 0.9, beta2: 0.999}
+# gamma and the log std as the main job's defaults were when the tuning ran
+base: {env: carracing, continuous: true, lr_schedule: constant, beta1: 0.9, beta2: 0.999, gamma: 0.99,
+       log_std_schedule: learned, log_std_final: -1.6}
 search:
   lr: {min: 5e-5, max: 1e-3, scale: log}
   beta1: {min: 0.8, max: 0.995, scale: log1m}

@@ -110,7 +110,10 @@ TEST(Config, IntegersOutsideTheirTypeAreErrorsNamingKeyAndRange) {
 
 TEST(Config, RecipesAreFilesOfKnownKeys) {
   for (const auto& name : recipe_names()) {
-    PpoConfig c = defaults_for("ant");
+    // On the defaults of the task the recipe names (carracing_4m), else of a MuJoCo task, as ppo-train does.
+    PpoConfig probe = defaults_for("ant");
+    ASSERT_NO_THROW(apply_yaml_file(probe, recipe_path(name))) << name;
+    PpoConfig c = defaults_for(probe.env, probe.continuous);
     ASSERT_NO_THROW(apply_yaml_file(c, recipe_path(name))) << name;
     EXPECT_NO_THROW(validate(c)) << name;
     EXPECT_EQ(resolve_config_path(name), recipe_path(name));

@@ -3,6 +3,7 @@
 
 #include "yaml_errors.h"
 
+#include "ppo/config.h"
 #include "studies/spec.h"
 
 using namespace kerb::studies;
@@ -149,6 +150,41 @@ TEST(StudySpec, ShippedStudiesParseAndBareNamesResolve) {
     EXPECT_GE(s.seeds.size(), 5u);
   }
   EXPECT_THROW(load_study("no_such_study"), std::invalid_argument);
+}
+
+// What the main job runs is what the studies measured: `ppo-train --continuous` on its defaults is
+// carracing_laps' gamma_0.995_logstd_2 config, `--config carracing_4m` is carracing_recipe's, and the
+// studies made before the defaults changed still resolve to the old defaults' gaussian.
+TEST(StudySpec, TheMainJobsRecipesAreTheConfigsTheStudiesMeasured) {
+  using kerb::ppo::PpoConfig;
+  // A ppo-train config as a study's run of the given config and seed would be given it.
+  auto as_run = [](PpoConfig c, const std::string& study, const std::string& config, std::uint64_t seed) {
+    const StudySpec s = load_study(study);
+    const StudyConfig* found = nullptr;
+    for (const auto& sc : s.configs)
+      if (sc.name == config) found = &sc;
+    if (!found) throw std::invalid_argument(study + " has no config " + config);
+    const PpoConfig run = resolve_run_config(s, *found, seed);
+    for (const auto& [key, study_key] : study_owned_keys()) kerb::ppo::set_key(c, key, kerb::ppo::get_key(run, key));
+    return std::make_pair(kerb::ppo::to_yaml(c), kerb::ppo::to_yaml(run));
+  };
+  const PpoConfig main_job = kerb::ppo::defaults_for("carracing", true);
+  const auto [defaults, laps] = as_run(main_job, "carracing_laps", "gamma_0.995_logstd_2", 1);
+  EXPECT_EQ(defaults, laps);
+
+  PpoConfig four = main_job;
+  kerb::ppo::apply_yaml_file(four, kerb::ppo::recipe_path("carracing_4m"));
+  const auto [recipe, study] = as_run(four, "carracing_recipe", "gamma_0.995_logstd_2_4m", 3);
+  EXPECT_EQ(recipe, study);
+  EXPECT_EQ(four.total_steps, 4'000'000);
+
+  PpoConfig old = main_job;
+  old.gamma = 0.99;
+  old.log_std_schedule = "learned";
+  old.log_std_final = -1.6;
+  const auto [old_defaults, gaussian] = as_run(old, "carracing_laps", "gaussian", 2);
+  EXPECT_EQ(old_defaults, gaussian);
+  EXPECT_NE(defaults, old_defaults);
 }
 
 // A config with `learner: dqn` is dqn-train's: its keys, dqn-train's defaults, the study's keys.
