@@ -11,6 +11,7 @@ add_library(kerb_env
   core/data_dir.cpp
   core/vector_env.cpp
   core/episodes.cpp
+  core/episode_trace.cpp
   core/video.cpp
   core/gif_palette.cpp
   carracing/track.cpp

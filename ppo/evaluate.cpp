@@ -7,6 +7,7 @@
 #include <random>
 
 #include "env/carracing/carracing_agent_env.h"
+#include "env/core/episode_trace.h"
 #include "env/core/episodes.h"
 #include "env/core/video.h"
 #include "env/mujoco/locomotion_env.h"
@@ -72,7 +73,8 @@ Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
 }
 
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
-                    const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm) {
+                    const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm,
+                    const std::string& trace) {
   SamplingRng rng(sample_seed);
   auto e = make_env(cfg, true);
   const env::EnvSpec& spec = e->spec();
@@ -117,6 +119,11 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
       if (rec) rec->close();
       rec.reset();
     };
+  }
+  std::unique_ptr<env::EpisodeTrace> steps;
+  if (!trace.empty()) {
+    steps = std::make_unique<env::EpisodeTrace>(trace, spec);
+    steps->attach(observer);
   }
   return env::play_episodes(*e, episodes, seed_base, act, observer);
 }

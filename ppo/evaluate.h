@@ -21,11 +21,12 @@ using EvalResult = env::EpisodeScores;
 // The training env of a config (with its training aids) or the evaluation env (without).
 std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation);
 
-// Episodes on seeds seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first episode.
+// Episodes on seeds seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first episode,
+// trace writes its steps as CSV (env/core/episode_trace.h).
 // norm: the run's observation normaliser, applied frozen (nullptr: observations as the env gives them).
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
                     const std::string& video = "", bool stochastic = false, std::uint64_t sample_seed = 0,
-                    const ObsNormalizer* norm = nullptr);
+                    const ObsNormalizer* norm = nullptr, const std::string& trace = "");
 
 // A trained policy as a run directory holds it: model.bin's weights and, with norm_obs, the
 // normaliser saved after them. Throws naming the file and what is wrong.

@@ -15,6 +15,7 @@ add_executable(kerb_env_tests
   unit/env/test_subnormals.cpp
   unit/env/test_video.cpp
   unit/env/test_episodes.cpp
+  unit/env/test_episode_trace.cpp
 )
 target_link_libraries(kerb_env_tests PRIVATE kerb_env kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json GIF::GIF
   opencv_imgcodecs opencv_imgproc opencv_videoio)

@@ -120,11 +120,11 @@ void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& 
                                          replay.lengths.empty() ? 0 : replay.lengths[0], all.returns[i], all.lengths[i]));
 }
 
-std::string record_worst(const EpisodeScores& all, const std::string& video,
-                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& video)>& play) {
+std::string record_worst(const EpisodeScores& all, const std::string& where,
+                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& where)>& play) {
   const std::size_t w = all.worst(1).at(0);
-  check_replay(all, w, play(all.seeds[w], video));
-  return fmt::format("the worst episode (track {}, {:.1f}) is in {}", all.seeds[w], all.returns[w], video);
+  check_replay(all, w, play(all.seeds[w], where));
+  return fmt::format("the worst episode (track {}, {:.1f}) is in {}", all.seeds[w], all.returns[w], where);
 }
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,
@@ -149,6 +149,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
         r = e.step(action.data(), obs.data());
       }
       if (observer.on_step) observer.on_step(ep);
+      if (observer.on_result) observer.on_result(ep, action.data(), r);
       off_road += r.off_road, wrong_way += r.wrong_way, standing += r.standing;
       if (r.episode_done) {
         res.returns.push_back(r.episode_return);

@@ -41,6 +41,8 @@ using ActFn = std::function<void(const std::uint8_t* obs, float* action)>;
 struct EpisodeObserver {
   std::function<void(int episode)> on_start;          // after the reset
   std::function<void(int episode)> on_step;           // after each step
+  // after each step, with the action the env was given and what it answered
+  std::function<void(int episode, const float* action, const EnvStep& r)> on_result;
   std::function<void(int episode)> on_end;            // after the last step
 };
 
@@ -63,11 +65,11 @@ std::string scores_summary(const EpisodeScores& s, bool laps);
 // policy re-played on the same track must drive the same episode.
 void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& replay);
 
-// The eval commands' --worst-video: re-plays the lowest-scoring episode of `all` with
-// play(its track seed, video), which records it, checks it is the same episode (check_replay) and
-// returns a line saying where it is.
-std::string record_worst(const EpisodeScores& all, const std::string& video,
-                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& video)>& play);
+// The eval commands' --worst-video / --worst-trace: re-plays the lowest-scoring episode of `all`
+// with play(its track seed, where), which records it (a video, a trace, or both), checks it is the
+// same episode (check_replay) and returns a line saying that it is in `where`.
+std::string record_worst(const EpisodeScores& all, const std::string& where,
+                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& where)>& play);
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,
                             const EpisodeObserver& observer = {});

@@ -1,5 +1,6 @@
 // ppo-eval: the deterministic policy of a run on held-out tracks, true reward, as JSON.
 //   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
+//            [--trace first.csv] [--worst-trace worst.csv]
 //            [--out eval.json] [--threads N] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
 #include <fstream>
 #include <iostream>
@@ -27,7 +28,7 @@ std::string policy_label(const PpoConfig& cfg, bool stochastic) {
 int main(int argc, char** argv) {
   kerb::util::flush_subnormals_in_all_threads();  // the learner's arithmetic; envs keep IEEE (util/subnormals.h)
   CLI::App app{"ppo-eval: evaluate a trained run on held-out tracks"};
-  std::string dir, video, worst_video, out;
+  std::string dir, video, worst_video, trace, worst_trace, out;
   int episodes = 100;
   std::uint64_t seed = 2'000'000'000ull;  // disjoint from training (seed*1000+...) and periodic eval (1e9+k)
   app.add_option("--checkpoint", dir, "run directory (holds config.yaml and model.bin)")->required();
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "first track seed");
   app.add_option("--video", video, "record the first episode (.mp4 or .gif)");
   app.add_option("--worst-video", worst_video, "record the lowest-scoring episode, re-played on its track (.mp4 or .gif)");
+  app.add_option("--trace", trace, "write the first episode step by step as CSV (action, reward, tiles, off road, ...)");
+  app.add_option("--worst-trace", worst_trace, "the same for the lowest-scoring episode, re-played on its track");
   app.add_option("--out", out, "also write the JSON here");
   bool stochastic = false;
   std::uint64_t sample_seed = 0;
@@ -50,26 +53,32 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   kerb::nn::set_compute_threads(threads);
-  if (stochastic && !worst_video.empty()) {
-    std::cerr << "ppo-eval: --worst-video re-plays one track, which only the deterministic policy drives the same way "
-                 "(the sampling policy's noise on a track depends on the tracks before it); drop --stochastic or --worst-video\n";
+  if (stochastic && (!worst_video.empty() || !worst_trace.empty())) {
+    std::cerr << "ppo-eval: --worst-video and --worst-trace re-play one track, which only the deterministic policy drives "
+                 "the same way (the sampling policy's noise on a track depends on the tracks before it); drop --stochastic "
+                 "or those\n";
     return 2;
   }
   try {
     PpoConfig cfg = load_run_config(dir);
     if (!beta_action.empty()) cfg.beta_action = beta_action;
     const Policy policy = load_policy(dir, cfg);
-    const EvalResult r = evaluate(*policy.model, cfg, episodes, seed, video, stochastic, sample_seed, policy.norm.get());
+    const EvalResult r =
+        evaluate(*policy.model, cfg, episodes, seed, video, stochastic, sample_seed, policy.norm.get(), trace);
     const std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, policy_label(cfg, stochastic));
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << "ppo-eval: " << kerb::env::scores_summary(r, cfg.env == "carracing") << "\n";
-    if (!worst_video.empty())
+    if (!worst_video.empty() || !worst_trace.empty()) {
+      const std::string where = worst_video.empty() ? worst_trace
+                                : worst_trace.empty() ? worst_video
+                                                      : worst_video + " and " + worst_trace;
       std::cerr << "ppo-eval: "
-                << kerb::env::record_worst(r, worst_video, [&](std::uint64_t track, const std::string& v) {
-                     return evaluate(*policy.model, cfg, 1, track, v, false, 0, policy.norm.get());
+                << kerb::env::record_worst(r, where, [&](std::uint64_t track, const std::string&) {
+                     return evaluate(*policy.model, cfg, 1, track, worst_video, false, 0, policy.norm.get(), worst_trace);
                    })
                 << "\n";
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "ppo-eval: " << e.what() << "\n";
