@@ -5,7 +5,6 @@
 //   on a discrete one), reward (the env's true reward), tiles_visited, off_road, wrong_way, standing
 // The file is written atomically when the episode ends; an episode that never ends writes nothing.
 #include <string>
-#include <vector>
 
 #include "env/core/env.h"
 #include "env/core/episodes.h"
@@ -15,6 +14,8 @@ namespace kerb::env {
 class EpisodeTrace {
  public:
   EpisodeTrace(std::string path, const EnvSpec& spec);
+  EpisodeTrace(const EpisodeTrace&) = delete;  // attach() hands the observer this object
+  EpisodeTrace& operator=(const EpisodeTrace&) = delete;
   // Records episode `episode` of a play_episodes run (the others pass by).
   void on_result(int episode_index, const float* action, const EnvStep& r);
   void on_end(int episode_index);
