@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "env/carracing/carracing_agent_env.h"
+#include "env/core/episode_trace.h"
 #include "env/core/video.h"
 
 namespace kerb::dqn {
@@ -44,7 +45,7 @@ std::unique_ptr<QNetwork> load_network(const std::string& dir, const DqnConfig& 
 }
 
 env::EpisodeScores evaluate(QNetwork& q, const DqnConfig& cfg, int episodes, std::uint64_t seed_base,
-                            const std::string& video) {
+                            const std::string& video, const std::string& trace) {
   auto e = make_env(cfg, true);
   auto* car = dynamic_cast<env::CarRacingEnv*>(e.get());
   const env::ActFn greedy = [&](const std::uint8_t* obs, float* action) {
@@ -66,6 +67,11 @@ env::EpisodeScores evaluate(QNetwork& q, const DqnConfig& cfg, int episodes, std
       if (rec) rec->close();
       rec.reset();
     };
+  }
+  std::unique_ptr<env::EpisodeTrace> steps;
+  if (!trace.empty()) {
+    steps = std::make_unique<env::EpisodeTrace>(trace, e->spec());
+    steps->attach(observer);
   }
   return env::play_episodes(*e, episodes, seed_base, greedy, observer);
 }

@@ -16,8 +16,9 @@ std::unique_ptr<env::Env> make_env(const DqnConfig& cfg, bool for_evaluation);
 std::unique_ptr<QNetwork> make_network(const DqnConfig& cfg, std::uint64_t seed);
 // model.bin of a run directory, in a network of its config's shape. Throws naming the file.
 std::unique_ptr<QNetwork> load_network(const std::string& dir, const DqnConfig& cfg);
-// Greedy (argmax Q) episodes on tracks seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first.
+// Greedy (argmax Q) episodes on tracks seed_base, seed_base + 1, ...; video (.mp4/.gif) records the
+// first, trace writes its steps as CSV (env/core/episode_trace.h).
 env::EpisodeScores evaluate(QNetwork& q, const DqnConfig& cfg, int episodes, std::uint64_t seed_base,
-                            const std::string& video = "");
+                            const std::string& video = "", const std::string& trace = "");
 
 }  // namespace kerb::dqn

@@ -120,10 +120,11 @@ void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& 
                                          replay.lengths.empty() ? 0 : replay.lengths[0], all.returns[i], all.lengths[i]));
 }
 
-std::string record_worst(const EpisodeScores& all, const std::string& where,
-                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& where)>& play) {
+std::string record_worst(const EpisodeScores& all, const std::string& video, const std::string& trace,
+                         const RecordFn& play) {
   const std::size_t w = all.worst(1).at(0);
-  check_replay(all, w, play(all.seeds[w], where));
+  check_replay(all, w, play(all.seeds[w], video, trace));
+  const std::string where = video.empty() ? trace : trace.empty() ? video : video + " and " + trace;
   return fmt::format("the worst episode (track {}, {:.1f}) is in {}", all.seeds[w], all.returns[w], where);
 }
 

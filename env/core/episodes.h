@@ -66,10 +66,11 @@ std::string scores_summary(const EpisodeScores& s, bool laps);
 void check_replay(const EpisodeScores& all, std::size_t i, const EpisodeScores& replay);
 
 // The eval commands' --worst-video / --worst-trace: re-plays the lowest-scoring episode of `all`
-// with play(its track seed, where), which records it (a video, a trace, or both), checks it is the
-// same episode (check_replay) and returns a line saying that it is in `where`.
-std::string record_worst(const EpisodeScores& all, const std::string& where,
-                         const std::function<EpisodeScores(std::uint64_t seed, const std::string& where)>& play);
+// with play(its track seed, video, trace), which records it (into a video, a trace or both; an empty
+// name records nothing), checks it is the same episode (check_replay) and returns a line saying where it is.
+using RecordFn = std::function<EpisodeScores(std::uint64_t seed, const std::string& video, const std::string& trace)>;
+std::string record_worst(const EpisodeScores& all, const std::string& video, const std::string& trace,
+                         const RecordFn& play);
 
 EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const ActFn& act,
                             const EpisodeObserver& observer = {});

@@ -69,16 +69,13 @@ int main(int argc, char** argv) {
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << "ppo-eval: " << kerb::env::scores_summary(r, cfg.env == "carracing") << "\n";
-    if (!worst_video.empty() || !worst_trace.empty()) {
-      const std::string where = worst_video.empty() ? worst_trace
-                                : worst_trace.empty() ? worst_video
-                                                      : worst_video + " and " + worst_trace;
+    if (!worst_video.empty() || !worst_trace.empty())
       std::cerr << "ppo-eval: "
-                << kerb::env::record_worst(r, where, [&](std::uint64_t track, const std::string&) {
-                     return evaluate(*policy.model, cfg, 1, track, worst_video, false, 0, policy.norm.get(), worst_trace);
-                   })
+                << kerb::env::record_worst(r, worst_video, worst_trace,
+                                           [&](std::uint64_t track, const std::string& v, const std::string& t) {
+                                             return evaluate(*policy.model, cfg, 1, track, v, false, 0, policy.norm.get(), t);
+                                           })
                 << "\n";
-    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "ppo-eval: " << e.what() << "\n";
