@@ -68,11 +68,7 @@ env::EpisodeScores evaluate(QNetwork& q, const DqnConfig& cfg, int episodes, std
       rec.reset();
     };
   }
-  std::unique_ptr<env::EpisodeTrace> steps;
-  if (!trace.empty()) {
-    steps = std::make_unique<env::EpisodeTrace>(trace, e->spec());
-    steps->attach(observer);
-  }
+  const auto steps = env::trace_episode(trace, e->spec(), observer);
   return env::play_episodes(*e, episodes, seed_base, greedy, observer);
 }
 

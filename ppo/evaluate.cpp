@@ -120,11 +120,7 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
       rec.reset();
     };
   }
-  std::unique_ptr<env::EpisodeTrace> steps;
-  if (!trace.empty()) {
-    steps = std::make_unique<env::EpisodeTrace>(trace, spec);
-    steps->attach(observer);
-  }
+  const auto steps = env::trace_episode(trace, spec, observer);
   return env::play_episodes(*e, episodes, seed_base, act, observer);
 }
 

@@ -38,6 +38,7 @@ CarRacingEnv::CarRacingEnv(PipelineConfig pipeline, TrainingAids aids, AgentObs 
     spec_.action_dim = 3;
     spec_.action_low = {-1.f, 0.f, 0.f};
     spec_.action_high = {1.f, 1.f, 1.f};
+    spec_.action_names = {"steer", "gas", "brake"};
   } else {
     spec_.num_actions = kNumDiscreteActions;
   }

@@ -27,6 +27,7 @@ struct EnvSpec {
   std::vector<float> action_low, action_high;
   int num_actions = 0;         // discrete action count; 0 for a continuous env
   int max_episode_steps = 0;   // agent steps, for information
+  std::vector<std::string> action_names;  // the continuous action's components, where the env names them
 
   std::size_t obs_size() const {
     std::size_t n = 1;

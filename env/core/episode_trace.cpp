@@ -10,12 +10,10 @@ EpisodeTrace::EpisodeTrace(std::string path, const EnvSpec& spec) : path_(std::m
   std::string header = "step";
   if (spec.discrete()) {
     header += ",action";
-  } else if (spec.name == "carracing") {
-    header += ",steer,gas,brake";
-    action_width_ = 3;
   } else {
     action_width_ = spec.action_dim;
-    for (int j = 0; j < action_width_; ++j) header += fmt::format(",a{}", j);
+    const bool named = spec.action_names.size() == static_cast<std::size_t>(action_width_);
+    for (int j = 0; j < action_width_; ++j) header += named ? "," + spec.action_names[j] : fmt::format(",a{}", j);
   }
   csv_ = header + ",reward,tiles_visited,off_road,wrong_way,standing\n";
 }
@@ -43,6 +41,13 @@ void EpisodeTrace::attach(EpisodeObserver& observer, int episode) {
     if (chain_end) chain_end(ep);
     on_end(ep);
   };
+}
+
+std::unique_ptr<EpisodeTrace> trace_episode(const std::string& path, const EnvSpec& spec, EpisodeObserver& observer) {
+  if (path.empty()) return nullptr;
+  auto trace = std::make_unique<EpisodeTrace>(path, spec);
+  trace->attach(observer);
+  return trace;
 }
 
 }  // namespace kerb::env

@@ -41,7 +41,7 @@ class ModeProbe final : public env::Env {
 
  private:
   void write(void* obs) { static_cast<float*>(obs)[0] = product_is_subnormal() ? 1.f : 0.f; }
-  env::EnvSpec spec_{"probe", {1}, env::ObsType::kF32, 1, {-1.f}, {1.f}, 0, 0};
+  env::EnvSpec spec_{"probe", {1}, env::ObsType::kF32, 1, {-1.f}, {1.f}, 0, 0, {}};
   int t_ = 0;
 };
 
