@@ -23,6 +23,7 @@ add_library(kerb_env
   carracing/pure_pursuit.cpp
   carracing/wrappers.cpp
   carracing/carracing_agent_env.cpp
+  carracing/tile_skips.cpp
   pendulum/pendulum.cpp
   mujoco/model.cpp
   mujoco/locomotion.cpp

@@ -21,4 +21,4 @@ target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env kerb_util Boos
 add_executable(ppo-train apps/ppo_train.cpp)
 target_link_libraries(ppo-train PRIVATE kerb_ppo kerb_flags CLI11::CLI11 fmt::fmt)
 add_executable(ppo-eval apps/ppo_eval.cpp)
-target_link_libraries(ppo-eval PRIVATE kerb_ppo kerb_flags CLI11::CLI11)
+target_link_libraries(ppo-eval PRIVATE kerb_ppo kerb_flags CLI11::CLI11 nlohmann_json::nlohmann_json)

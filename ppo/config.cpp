@@ -42,6 +42,8 @@ const util::KeyRegistry<PpoConfig>& registry() {
       KERB_KEY_INT(PpoConfig, wrong_way_steps,
                    "training aid: end an episode, as a crash, after N agent steps driving the lap backwards (0 off)"),
       KERB_KEY_FLOAT(PpoConfig, grass_penalty, "training aid: reward penalty per agent step on grass (0 off)"),
+      KERB_KEY_FLOAT(PpoConfig, skip_penalty,
+                     "training aid: the learner loses this many tile rewards per tile the car skips, as when it cuts a corner (0 off)"),
       KERB_KEY_INT(PpoConfig, progress_plane, "carracing: an input channel of the agent steps since the last new tile, saturating at N (0 off; also in evaluation)"),
       KERB_KEY_INT(PpoConfig, rollout_steps, "steps per env per update"),
       KERB_KEY_INT(PpoConfig, epochs, "passes over each rollout"),
@@ -135,6 +137,8 @@ void validate(const PpoConfig& c) {
   need(c.no_progress_steps >= 0, "no_progress_steps", "must be >= 0 (0 off)");
   need(c.wrong_way_steps >= 0, "wrong_way_steps", "must be >= 0 (0 off)");
   need(c.wrong_way_steps == 0 || c.env == "carracing", "wrong_way_steps", "is for carracing, not " + c.env);
+  need(c.skip_penalty >= 0 && c.skip_penalty <= 100, "skip_penalty", "must be in [0, 100] tile rewards (0 off)");
+  need(c.skip_penalty == 0 || c.env == "carracing", "skip_penalty", "is for carracing, not " + c.env);
   need(c.progress_plane >= 0 && c.progress_plane <= 100'000, "progress_plane", "must be in [0, 100000] (0 off)");
   need(c.progress_plane == 0 || c.env == "carracing", "progress_plane", "is for carracing, not " + c.env);
   need(c.floor_friction > 0 && c.floor_friction <= 100, "floor_friction", "must be in (0, 100]");

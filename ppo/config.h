@@ -34,6 +34,7 @@ struct PpoConfig {
   int no_progress_steps = 0;
   int wrong_way_steps = 0;
   double grass_penalty = 0;
+  double skip_penalty = 0;  // carracing: tile rewards lost per tile the car skips (a cut corner)
   // carracing: an input channel holding the agent steps since the last new tile, saturating at
   // this count (env::AgentObs; 0 off). An input, so evaluation sees it too.
   int progress_plane = 0;

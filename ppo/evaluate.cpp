@@ -4,7 +4,9 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <functional>
 #include <random>
+#include <stdexcept>
 
 #include "env/carracing/carracing_agent_env.h"
 #include "env/core/episode_trace.h"
@@ -40,6 +42,7 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
     aids.no_progress_steps = cfg.no_progress_steps;
     aids.wrong_way_steps = cfg.wrong_way_steps;
     aids.grass_penalty = cfg.grass_penalty;
+    aids.skip_penalty = cfg.skip_penalty;
   }
   env::AgentObs extra;
   extra.progress_plane = cfg.progress_plane;
@@ -72,26 +75,15 @@ Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
   return p;
 }
 
-EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
-                    const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm,
-                    const std::string& trace) {
-  SamplingRng rng(sample_seed);
+namespace {
+
+// Episodes of the evaluation env driven by the act make_act returns for its spec, with the first
+// episode on video and traced as evaluate() promises.
+EvalResult play(const PpoConfig& cfg, int episodes, std::uint64_t seed_base, const std::string& video,
+                const std::string& trace, const std::function<env::ActFn(const env::EnvSpec&)>& make_act) {
   auto e = make_env(cfg, true);
   const env::EnvSpec& spec = e->spec();
-  const PolicyHead& head = model.head();
-  std::vector<std::uint8_t> seen(norm ? spec.obs_bytes() : 0);
-  std::vector<float> u(head.action_width());
-  const env::ActFn act = [&](const std::uint8_t* obs, float* action) {
-    if (norm) norm->normalize(reinterpret_cast<const float*>(obs), reinterpret_cast<float*>(seen.data()));
-    model.load_obs(norm ? seen.data() : obs, 1);
-    model.forward(false);
-    const float* row = model.policy_out().row(0).data();
-    if (stochastic)
-      head.sample(row, model.log_std().data(), rng, u.data());
-    else
-      head.mode(row, u.data());
-    head.env_action(u.data(), action);
-  };
+  const env::ActFn act = make_act(spec);
   // The first episode on video, from the car's camera or a chase camera on the robot.
   std::unique_ptr<env::VideoRecorder> rec;
   std::unique_ptr<env::OffscreenRenderer> robot_camera;
@@ -122,6 +114,77 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
   }
   const auto steps = env::trace_episode(trace, spec, observer);
   return env::play_episodes(*e, episodes, seed_base, act, observer);
+}
+
+}  // namespace
+
+EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
+                    const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm,
+                    const std::string& trace) {
+  SamplingRng rng(sample_seed);
+  const PolicyHead& head = model.head();
+  std::vector<std::uint8_t> seen;
+  std::vector<float> u(head.action_width());
+  return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
+    seen.resize(norm ? spec.obs_bytes() : 0);
+    return [&](const std::uint8_t* obs, float* action) {
+      if (norm) norm->normalize(reinterpret_cast<const float*>(obs), reinterpret_cast<float*>(seen.data()));
+      model.load_obs(norm ? seen.data() : obs, 1);
+      model.forward(false);
+      const float* row = model.policy_out().row(0).data();
+      if (stochastic)
+        head.sample(row, model.log_std().data(), rng, u.data());
+      else
+        head.mode(row, u.data());
+      head.env_action(u.data(), action);
+    };
+  });
+}
+
+void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::string>& dirs) {
+  if (cfgs.empty()) throw std::invalid_argument("an ensemble needs at least one run");
+  const PpoConfig& a = cfgs.front();
+  for (std::size_t i = 1; i < cfgs.size(); ++i) {
+    const PpoConfig& b = cfgs[i];
+    // What the members must share: the env and the observation they are given.
+    for (const char* key : {"env", "continuous", "frame_skip", "frame_stack", "zoom_frames", "progress_plane"})
+      if (get_key(a, key) != get_key(b, key))
+        throw std::invalid_argument("ensemble: '" + dirs[i] + "' has " + key + " " + get_key(b, key) + " but '" +
+                                    dirs[0] + "' has " + get_key(a, key) + "; its members must share the env and its observation");
+  }
+}
+
+EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
+                             std::uint64_t seed_base, const std::string& video, const std::string& trace) {
+  if (members.empty()) throw std::invalid_argument("an ensemble needs at least one run");
+  struct Scratch {
+    std::vector<std::uint8_t> seen;
+    std::vector<float> u, a;
+  };
+  std::vector<Scratch> scratch(members.size());
+  return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
+    if (spec.action_dim == 0)
+      throw std::invalid_argument("ensemble: a discrete policy's actions cannot be averaged; use continuous runs");
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      scratch[m].seen.resize(members[m]->norm ? spec.obs_bytes() : 0);
+      scratch[m].u.resize(members[m]->model->head().action_width());
+      scratch[m].a.resize(spec.action_dim);
+    }
+    return [&, dim = spec.action_dim](const std::uint8_t* obs, float* action) {
+      std::fill(action, action + dim, 0.0f);
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        ActorCritic& model = *members[m]->model;
+        Scratch& s = scratch[m];
+        const ObsNormalizer* norm = members[m]->norm.get();
+        if (norm) norm->normalize(reinterpret_cast<const float*>(obs), reinterpret_cast<float*>(s.seen.data()));
+        model.load_obs(norm ? s.seen.data() : obs, 1);
+        model.forward(false);
+        model.head().mode(model.policy_out().row(0).data(), s.u.data());
+        model.head().env_action(s.u.data(), s.a.data());
+        for (int j = 0; j < dim; ++j) action[j] += s.a[j] / static_cast<float>(members.size());
+      }
+    };
+  });
 }
 
 }  // namespace kerb::ppo

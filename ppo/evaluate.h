@@ -40,4 +40,13 @@ Policy load_policy(const std::string& dir, const PpoConfig& cfg);
 Policy make_policy(const PpoConfig& cfg);
 void read_policy(std::istream& in, const std::string& path, Policy& p);
 
+// Several runs of one continuous task driving as one deterministic policy: for each observation
+// every member's deterministic env action (after its clip or squash), averaged. Runs of one recipe
+// lose different tracks, so where one member runs wide the others outvote it. cfg is the first
+// member's config (its env is the one driven); check_ensemble says whether the members fit it.
+EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
+                             std::uint64_t seed_base, const std::string& video = "", const std::string& trace = "");
+// Throws naming the run and the key when the runs differ in the env or the observation it gives.
+void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::string>& dirs);
+
 }  // namespace kerb::ppo

@@ -10,6 +10,7 @@ add_executable(kerb_env_tests
   unit/env/test_render.cpp
   unit/env/test_cli.cpp
   unit/env/test_wrappers.cpp
+  unit/env/test_tile_skips.cpp
   unit/env/test_pendulum.cpp
   unit/env/test_vector_env.cpp
   unit/env/test_subnormals.cpp
@@ -47,6 +48,7 @@ add_executable(kerb_ppo_tests
   unit/ppo/test_loss.cpp
   unit/ppo/test_config.cpp
   unit/ppo/test_training.cpp
+  unit/ppo/test_ensemble.cpp
   unit/ppo/test_obs_normalizer.cpp
   unit/ppo/test_plasticity.cpp
   unit/ppo/test_actor_critic.cpp

@@ -63,6 +63,7 @@ void CarRacingEnv::reset_episode(std::optional<std::uint64_t> seed, void* obs) {
   last_tiles_ = 0;
   steps_since_tile_ = 0;
   wrong_way_run_ = 0;
+  skips_.reset(base_->tiles());
   write_obs(obs);
 }
 
@@ -91,11 +92,13 @@ EnvStep CarRacingEnv::step_episode(const float* action, void* obs) {
   }
   steps_since_tile_ = r.info.tiles_visited > last_tiles_ ? 0 : steps_since_tile_ + 1;
   wrong_way_run_ = s.wrong_way ? wrong_way_run_ + 1 : 0;
+  s.tiles_skipped = skips_.update(base_->tiles());
   double learner = r.reward;
   if (aids_.any()) {
     if (aids_.no_progress_steps > 0 && steps_since_tile_ >= aids_.no_progress_steps) s.truncated = true;
     if (aids_.wrong_way_steps > 0 && wrong_way_run_ >= aids_.wrong_way_steps) s.terminated = true;
     if (r.info.on_grass) learner -= aids_.grass_penalty;
+    if (s.tiles_skipped > 0 && r.info.n_tiles > 0) learner -= aids_.skip_penalty * s.tiles_skipped * 1000.0 / r.info.n_tiles;
     learner *= aids_.reward_scale;
     if (aids_.reward_clip > 0) learner = std::clamp(learner, -aids_.reward_clip, aids_.reward_clip);
   }

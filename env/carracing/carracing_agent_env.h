@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "env/core/env.h"
+#include "env/carracing/tile_skips.h"
 #include "env/carracing/wrappers.h"
 
 namespace kerb::env {
@@ -20,8 +21,13 @@ struct TrainingAids {
   int wrong_way_steps = 0;
   double reward_clip = 0;     // clip the learner's reward to [-c, c]; 0 = off
   double reward_scale = 1;    // multiply the learner's reward
+  // Subtract this many tile rewards (1000/N each) from the learner's reward for each tile the car
+  // skips (EnvStep::tiles_skipped); 0 = off. The true reward already forfeits the tile, but not
+  // the lap it makes unfinishable, which the car pays for only in the frames it drives on.
+  double skip_penalty = 0;
   bool any() const {
-    return no_progress_steps > 0 || wrong_way_steps > 0 || grass_penalty != 0 || reward_clip > 0 || reward_scale != 1;
+    return no_progress_steps > 0 || wrong_way_steps > 0 || grass_penalty != 0 || reward_clip > 0 || reward_scale != 1 ||
+           skip_penalty != 0;
   }
 };
 
@@ -53,6 +59,7 @@ class CarRacingEnv final : public Env {
   std::unique_ptr<FrameEnv> pipe_;
   CarRacing* base_ = nullptr;
   int last_tiles_ = 0, steps_since_tile_ = 0, wrong_way_run_ = 0;
+  TileSkips skips_;
 };
 
 }  // namespace kerb::env

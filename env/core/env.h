@@ -53,6 +53,8 @@ struct EnvStep {
   bool off_road = false, wrong_way = false;
   // CarRacing, after the step: the car all but stands (under 1 unit/s), e.g. stuck at a road edge.
   bool standing = false;
+  // CarRacing, in the step: tiles the car passed without a wheel on them (env/carracing/tile_skips.h).
+  int tiles_skipped = 0;
 };
 
 class Env {

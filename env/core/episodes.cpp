@@ -16,9 +16,9 @@ namespace kerb::env {
 
 namespace {
 // CarRacing's per-episode counts of how a track was lost, as the JSON names them.
-std::array<std::pair<const char*, const std::vector<int>*>, 3> car_counts(const EpisodeScores& s) {
+std::array<std::pair<const char*, const std::vector<int>*>, 4> car_counts(const EpisodeScores& s) {
   return {{{"off_road_steps", &s.off_road_steps}, {"wrong_way_steps", &s.wrong_way_steps},
-           {"standing_steps", &s.standing_steps}}};
+           {"standing_steps", &s.standing_steps}, {"skipped_tiles", &s.skipped_tiles}}};
 }
 }  // namespace
 
@@ -88,7 +88,7 @@ std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, c
     w["length"] = s.lengths[i];
     w["lap_finished"] = s.lap_finished[i];
     if (car)
-      for (const auto& [key, steps] : car_counts(s)) w[key] = (*steps)[i];
+      for (const auto& [key, steps] : car_counts(s)) w[key] = steps->at(i);
     j["worst"].push_back(w);
   }
   return j.dump(2) + "\n";
@@ -105,10 +105,11 @@ std::string scores_summary(const EpisodeScores& s, bool laps) {
     const auto lost = [](const std::vector<int>& steps) {
       return std::count_if(steps.begin(), steps.end(), [](int n) { return n >= kLostSteps; });
     };
+    const auto skipping = std::count_if(s.skipped_tiles.begin(), s.skipped_tiles.end(), [](int n) { return n > 0; });
     line += fmt::format(", lap finished {:.0f}%, {} episodes >= {} steps off the road, {} driving backwards, "
-                        "{} standing still",
+                        "{} standing still, {} skipping tiles",
                         100 * s.lap_rate(), lost(s.off_road_steps), kLostSteps, lost(s.wrong_way_steps),
-                        lost(s.standing_steps));
+                        lost(s.standing_steps), skipping);
   }
   return line;
 }
@@ -141,7 +142,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
       e.reset(seed, obs.data());
     }
     if (observer.on_start) observer.on_start(ep);
-    int off_road = 0, wrong_way = 0, standing = 0;
+    int off_road = 0, wrong_way = 0, standing = 0, skipped = 0;
     while (true) {
       act(obs.data(), action.data());
       EnvStep r;
@@ -151,7 +152,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
       }
       if (observer.on_step) observer.on_step(ep);
       if (observer.on_result) observer.on_result(ep, action.data(), r);
-      off_road += r.off_road, wrong_way += r.wrong_way, standing += r.standing;
+      off_road += r.off_road, wrong_way += r.wrong_way, standing += r.standing, skipped += r.tiles_skipped;
       if (r.episode_done) {
         res.returns.push_back(r.episode_return);
         res.lengths.push_back(r.episode_length);
@@ -160,6 +161,7 @@ EpisodeScores play_episodes(Env& e, int episodes, std::uint64_t seed_base, const
         res.off_road_steps.push_back(off_road);
         res.wrong_way_steps.push_back(wrong_way);
         res.standing_steps.push_back(standing);
+        res.skipped_tiles.push_back(skipped);
         break;
       }
     }

@@ -26,8 +26,9 @@ struct EpisodeScores {
   std::vector<bool> lap_finished;
   std::vector<std::uint64_t> seeds;
   // CarRacing: steps that ended with no wheel on the road, on the road driving the lap backwards
-  // (after a spin), and standing still (stuck): how the tracks that score low were lost.
-  std::vector<int> off_road_steps, wrong_way_steps, standing_steps;
+  // (after a spin), and standing still (stuck): how the tracks that score low were lost; and the
+  // tiles skipped (a cut corner), how most of the others miss the end of their lap.
+  std::vector<int> off_road_steps, wrong_way_steps, standing_steps, skipped_tiles;
   double mean() const;
   double std() const;  // population standard deviation (0 for fewer than 2 episodes)
   double lap_rate() const;
@@ -49,8 +50,8 @@ struct EpisodeObserver {
 // The scores as the eval commands print them: {checkpoint, env, continuous, episodes, first_seed,
 // policy, mean, std, lap_finished_rate, returns, lengths, distribution {min, q05, q25, median, q75,
 // q95, max, iqm}, worst [{seed, return, length, lap_finished}, the 5 lowest, lowest first]}, as
-// indented JSON; for carracing also off_road_steps, wrong_way_steps and standing_steps per episode
-// and in each worst entry.
+// indented JSON; for carracing also off_road_steps, wrong_way_steps, standing_steps and
+// skipped_tiles per episode and in each worst entry.
 std::string scores_json(const EpisodeScores& s, const std::string& checkpoint, const std::string& env, bool continuous,
                         std::uint64_t first_seed, const std::string& policy);
 

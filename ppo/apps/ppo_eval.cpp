@@ -2,10 +2,14 @@
 //   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
 //            [--trace first.csv] [--worst-trace worst.csv]
 //            [--out eval.json] [--threads N] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
+//            [--ensemble DIR2 DIR3 ...]
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "util/file_io.h"
 #include "ppo/actor_critic.h"
@@ -46,6 +50,10 @@ int main(int argc, char** argv) {
   std::string beta_action;
   app.add_option("--beta-action", beta_action, "a Beta policy's deterministic action, instead of the run's beta_action")
       ->check(CLI::IsMember({"mean", "mode"}));
+  std::vector<std::string> ensemble;
+  app.add_option("--ensemble", ensemble,
+                 "further run directories of the same task: drive with the average of their and --checkpoint's "
+                 "deterministic actions");
   int threads = 1;
   app.add_option("--threads", threads,
                  "compute threads (one env at batch 1 gains little from more; several evaluations side by side "
@@ -59,13 +67,42 @@ int main(int argc, char** argv) {
                  "or those\n";
     return 2;
   }
+  if (stochastic && !ensemble.empty()) {
+    std::cerr << "ppo-eval: --ensemble averages deterministic actions; drop --stochastic or --ensemble\n";
+    return 2;
+  }
   try {
     PpoConfig cfg = load_run_config(dir);
     if (!beta_action.empty()) cfg.beta_action = beta_action;
     const Policy policy = load_policy(dir, cfg);
-    const EvalResult r =
-        evaluate(*policy.model, cfg, episodes, seed, video, stochastic, sample_seed, policy.norm.get(), trace);
-    const std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, policy_label(cfg, stochastic));
+    // The members after the first; an empty list is the one run's policy.
+    std::vector<std::string> dirs{dir};
+    std::vector<PpoConfig> cfgs{cfg};
+    std::vector<Policy> others;
+    for (const std::string& d : ensemble) {
+      PpoConfig c = load_run_config(d);
+      if (!beta_action.empty()) c.beta_action = beta_action;
+      dirs.push_back(d);
+      cfgs.push_back(c);
+      others.push_back(load_policy(d, c));
+    }
+    check_ensemble(cfgs, dirs);
+    std::vector<const Policy*> members{&policy};
+    for (const Policy& p : others) members.push_back(&p);
+    const auto run = [&](int n, std::uint64_t first, const std::string& v, const std::string& t) {
+      if (others.empty()) return evaluate(*policy.model, cfg, n, first, v, stochastic, sample_seed, policy.norm.get(), t);
+      return evaluate_ensemble(members, cfg, n, first, v, t);
+    };
+    const EvalResult r = run(episodes, seed, video, trace);
+    const std::string label =
+        others.empty() ? policy_label(cfg, stochastic)
+                       : "deterministic, ensemble of " + std::to_string(members.size()) + " runs";
+    std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, label);
+    if (!others.empty()) {  // which runs drove, beside "checkpoint" (the first)
+      auto j = nlohmann::ordered_json::parse(text);
+      j["ensemble"] = dirs;
+      text = j.dump(2) + "\n";
+    }
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << "ppo-eval: " << kerb::env::scores_summary(r, cfg.env == "carracing") << "\n";
@@ -73,7 +110,7 @@ int main(int argc, char** argv) {
       std::cerr << "ppo-eval: "
                 << kerb::env::record_worst(r, worst_video, worst_trace,
                                            [&](std::uint64_t track, const std::string& v, const std::string& t) {
-                                             return evaluate(*policy.model, cfg, 1, track, v, false, 0, policy.norm.get(), t);
+                                             return run(1, track, v, t);
                                            })
                 << "\n";
     return 0;

@@ -22,6 +22,7 @@ EpisodeScores scores(std::vector<double> returns) {
     s.off_road_steps.push_back(static_cast<int>(15 * i));
     s.wrong_way_steps.push_back(static_cast<int>(50 * (i % 3)));
     s.standing_steps.push_back(i == 2 ? 120 : 0);
+    s.skipped_tiles.push_back(i < 3 ? 0 : static_cast<int>(i));
   }
   return s;
 }
@@ -63,8 +64,11 @@ TEST(Episodes, WorstListsTheLowestFirstAndTheJsonCarriesIt) {
   EXPECT_NE(line.find("lap finished 57%"), std::string::npos) << line;
   // Off the road 0 15 30 45 60 75 90 steps, backwards 0 50 100 0 50 100 0, standing only in the
   // third: 3, 4 and 1 at 50 or more.
-  EXPECT_NE(line.find("3 episodes >= 50 steps off the road, 4 driving backwards, 1 standing still"), std::string::npos)
+  EXPECT_NE(line.find("3 episodes >= 50 steps off the road, 4 driving backwards, 1 standing still, 4 skipping tiles"),
+            std::string::npos)
       << line;
+  EXPECT_EQ(j["skipped_tiles"][5].get<int>(), 5);
+  EXPECT_EQ(j["worst"][0]["skipped_tiles"].get<int>(), 4);
   EXPECT_EQ(j["standing_steps"][2].get<int>(), 120);
   EXPECT_EQ(j["worst"][0]["standing_steps"].get<int>(), 0);
   EXPECT_EQ(j["off_road_steps"][6].get<int>(), 90);

@@ -1,0 +1,71 @@
+// An ensemble of policies drives with the average of its members' deterministic env actions.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "ppo/config.h"
+#include "ppo/evaluate.h"
+
+using namespace kerb::ppo;
+namespace fs = std::filesystem;
+
+namespace {
+Policy pendulum_policy(std::uint64_t seed) {
+  PpoConfig c = defaults_for("pendulum");
+  c.seed = seed;
+  return make_policy(c);
+}
+
+// The first action of a trace CSV (Pendulum: step,a0,reward,...).
+double first_action(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  const auto a = row.find(',') + 1;
+  return std::stod(row.substr(a, row.find(',', a) - a));
+}
+}  // namespace
+
+TEST(Ensemble, OneMemberOrTwoOfTheSameDriveAsThatPolicy) {
+  const PpoConfig c = defaults_for("pendulum");
+  const Policy p = pendulum_policy(1);
+  const EvalResult alone = evaluate(*p.model, c, 3, 7);
+  EXPECT_EQ(evaluate_ensemble({&p}, c, 3, 7).returns, alone.returns);
+  EXPECT_EQ(evaluate_ensemble({&p, &p}, c, 3, 7).returns, alone.returns);  // (a + a) / 2 is a, exactly
+}
+
+TEST(Ensemble, ItsActionIsTheMeanOfTheMembersActions) {
+  const PpoConfig c = defaults_for("pendulum");
+  const Policy p = pendulum_policy(1), q = pendulum_policy(2);
+  const fs::path dir = fs::temp_directory_path() / "kerb_ensemble_test";
+  fs::create_directories(dir);
+  evaluate(*p.model, c, 1, 7, "", false, 0, nullptr, (dir / "p.csv").string());
+  evaluate(*q.model, c, 1, 7, "", false, 0, nullptr, (dir / "q.csv").string());
+  const EvalResult both = evaluate_ensemble({&p, &q}, c, 1, 7, "", (dir / "pq.csv").string());
+  // The first observation is the same for all three (one reset seed); after it they part.
+  const double a = first_action(dir / "p.csv"), b = first_action(dir / "q.csv");
+  ASSERT_NE(a, b);
+  EXPECT_NEAR(first_action(dir / "pq.csv"), (a + b) / 2, 1e-6);
+  EXPECT_NE(both.returns, evaluate(*p.model, c, 1, 7).returns);
+  fs::remove_all(dir);
+}
+
+TEST(Ensemble, MembersMustShareTheEnvAndItsObservation) {
+  PpoConfig a = defaults_for("carracing"), b = a;
+  EXPECT_NO_THROW(check_ensemble({a, b}, {"run1", "run2"}));
+  b.lr = 1e-3;  // training settings may differ
+  EXPECT_NO_THROW(check_ensemble({a, b}, {"run1", "run2"}));
+  b.frame_stack = 2;
+  try {
+    check_ensemble({a, b}, {"run1", "run2"});
+    FAIL() << "members with different frame stacks were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'run2' has frame_stack 2"), std::string::npos) << e.what();
+  }
+  const PpoConfig discrete = defaults_for("carracing", false);
+  const Policy d = make_policy(discrete);
+  EXPECT_THROW(evaluate_ensemble({&d, &d}, discrete, 1, 7), std::invalid_argument);
+}
