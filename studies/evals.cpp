@@ -67,7 +67,8 @@ EvalFile load_eval(const std::string& path) {
     e.wrong_way = numbers<int>(j, "wrong_way_steps", path);
     // Evaluations written before the standing count existed lack it.
     if (j.contains("standing_steps")) e.standing = numbers<int>(j, "standing_steps", path);
-    for (const auto* v : {&e.off_road, &e.wrong_way, &e.standing})
+    if (j.contains("skipped_tiles")) e.skipped = numbers<int>(j, "skipped_tiles", path);
+    for (const auto* v : {&e.off_road, &e.wrong_way, &e.standing, &e.skipped})
       if (!v->empty() && v->size() != e.returns.size())
         throw std::invalid_argument(fmt::format("{}: the per-episode step counts do not match the {} returns", path, e.returns.size()));
   }
@@ -93,6 +94,7 @@ EvalSummary summarise(const EvalFile& e, double low, const BootstrapOptions& opt
     out.low_wrong_way = count_lost(e.wrong_way, low_idx);
     if (!e.standing.empty()) out.low_standing = count_lost(e.standing, low_idx);
   }
+  if (!e.skipped.empty()) out.skipping = static_cast<int>(std::count_if(e.skipped.begin(), e.skipped.end(), [](int n) { return n > 0; }));
   return out;
 }
 
@@ -117,14 +119,15 @@ std::string evals_report(const std::vector<EvalFile>& files, const std::vector<E
   const int pct = static_cast<int>(opt.confidence * 100 + 0.5);
   std::string out = fmt::format(
       "| eval | episodes | mean ± std | the mean's {0}% CI | median | IQM [{0}% CI] | lap finished | under {1:g} "
-      "(off road / backwards / standing) |\n|---|---|---|---|---|---|---|---|\n",
+      "(off road / backwards / standing) | skipping tiles |\n|---|---|---|---|---|---|---|---|---|\n",
       pct, low);
   const auto count = [](int n) { return n < 0 ? std::string("-") : std::to_string(n); };
   for (const EvalFile& e : files) {
     const EvalSummary s = summarise(e, low, opt);
-    out += fmt::format("| {} | {} | {:.1f} ± {:.1f} | [{:.1f}, {:.1f}] | {:.1f} | {} | {:.0f}% | {} ({} / {} / {}) |\n", e.path,
-                       s.episodes, s.mean.point, s.std, s.mean.lo, s.mean.hi, s.median, interval(s.iqm), 100 * s.lap_rate, s.low,
-                       count(s.low_off_road), count(s.low_wrong_way), count(s.low_standing));
+    out += fmt::format("| {} | {} | {:.1f} ± {:.1f} | [{:.1f}, {:.1f}] | {:.1f} | {} | {:.0f}% | {} ({} / {} / {}) | {} |\n",
+                       e.path, s.episodes, s.mean.point, s.std, s.mean.lo, s.mean.hi, s.median, interval(s.iqm),
+                       100 * s.lap_rate, s.low, count(s.low_off_road), count(s.low_wrong_way), count(s.low_standing),
+                       count(s.skipping));
   }
   if (files.size() + baselines.size() < 2) return out;
   out += fmt::format(

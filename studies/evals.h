@@ -3,7 +3,8 @@
 // summarised with bootstrap CIs over the tracks, and compared pair by pair over the same tracks.
 // What `study evals` prints.
 //   summary   episodes, mean ± std, the mean's and the IQM's percentile bootstrap CIs (tracks
-//             resampled with replacement), median, lap-finished rate, the tracks under `low`
+//             resampled with replacement), median, lap-finished rate, the tracks under `low`, and
+//             (CarRacing) the episodes that skipped tiles
 //   paired    B − A over the same tracks: the mean of the per-track differences with its bootstrap
 //             CI (track indices resampled jointly), and the tracks on which B scored higher
 // Two evaluations pair only when they played the same seeds in the same order.
@@ -23,6 +24,7 @@ struct EvalFile {
   double lap_rate = 0;
   // CarRacing only (empty otherwise): steps off the road, driving backwards, standing still.
   std::vector<int> off_road, wrong_way, standing;
+  std::vector<int> skipped;  // CarRacing: tiles skipped per episode (empty in files written before the count)
 };
 
 // Reads one eval JSON. Throws naming the file and the missing or malformed field.
@@ -35,6 +37,7 @@ struct EvalSummary {
   int low = 0;  // tracks scoring under the threshold
   // of those, the ones with kLostSteps or more steps of each (CarRacing; -1 when not recorded)
   int low_off_road = -1, low_wrong_way = -1, low_standing = -1;
+  int skipping = -1;  // episodes that skipped one tile or more (-1 when not recorded)
 };
 EvalSummary summarise(const EvalFile& e, double low, const BootstrapOptions& opt);
 

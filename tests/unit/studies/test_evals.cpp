@@ -41,6 +41,10 @@ std::string write_eval(const std::string& name, const std::vector<double>& retur
     j["off_road_steps"] = off;
     j["wrong_way_steps"] = wrong;
     j["standing_steps"] = stand;
+    std::vector<int> skipped(returns.size(), 0);
+    for (std::size_t i = 0; i < returns.size(); ++i)
+      if (returns[i] >= 750 && returns[i] < 900) skipped[i] = 7;  // a cut corner: the lap never ends
+    j["skipped_tiles"] = skipped;
   }
   const std::string path = (scratch() / name).string();
   std::ofstream(path) << j.dump(2);
@@ -70,10 +74,12 @@ TEST(Evals, SummaryHasTheClosedFormsAndCountsHowTheLowTracksWereLost) {
   EXPECT_EQ(s.low_off_road, 2);
   EXPECT_EQ(s.low_standing, 1);
   EXPECT_EQ(s.low_wrong_way, 0);
+  EXPECT_EQ(s.skipping, 2);  // 880 and 890
   // Without the CarRacing counts (a MuJoCo task's eval) the breakdown is not recorded.
   const EvalSummary m = summarise(load_eval(write_eval("m.json", {1, 2, 3}, 7, false)), 750, kBoot);
   EXPECT_EQ(m.low, 3);
   EXPECT_EQ(m.low_off_road, -1);
+  EXPECT_EQ(m.skipping, -1);
 }
 
 TEST(Evals, PairedDifferenceIsOverTheSameTracksAndRefusesOtherTracks) {
