@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <memory>
 #include <functional>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
