@@ -35,7 +35,7 @@ TEST(TileSkips, CountsTheUnvisitedTilesTheFrontPassesOverOnce) {
   t[29].road_visited = t[28].road_visited = true;  // behind the start: driving backwards
   EXPECT_EQ(s.update(t), 0);
   EXPECT_EQ(s.front(), 5);
-  t[17].road_visited = true;  // 12 ahead, past the window: not a cut (a shortcut across the lap is not told from a jump)
+  t[17].road_visited = true;  // 12 ahead, beyond the window of 10: the car is elsewhere on the lap, not cutting
   EXPECT_EQ(s.update(t), 0);
   for (int i = 6; i <= 27; ++i) {
     t[i].road_visited = true;
