@@ -116,27 +116,34 @@ EvalResult play(const PpoConfig& cfg, int episodes, std::uint64_t seed_base, con
   return env::play_episodes(*e, episodes, seed_base, act, observer);
 }
 
+// One observation to the env action: the frozen normaliser (into seen), the forward pass, and the
+// head's deterministic action, or a sample when rng is given (u holds the head's action).
+void env_action(ActorCritic& model, const ObsNormalizer* norm, const std::uint8_t* obs, std::vector<std::uint8_t>& seen,
+                std::vector<float>& u, SamplingRng* rng, float* action) {
+  if (norm) norm->normalize(reinterpret_cast<const float*>(obs), reinterpret_cast<float*>(seen.data()));
+  model.load_obs(norm ? seen.data() : obs, 1);
+  model.forward(false);
+  const PolicyHead& head = model.head();
+  const float* row = model.policy_out().row(0).data();
+  if (rng)
+    head.sample(row, model.log_std().data(), *rng, u.data());
+  else
+    head.mode(row, u.data());
+  head.env_action(u.data(), action);
+}
+
 }  // namespace
 
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
                     const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm,
                     const std::string& trace) {
   SamplingRng rng(sample_seed);
-  const PolicyHead& head = model.head();
   std::vector<std::uint8_t> seen;
-  std::vector<float> u(head.action_width());
+  std::vector<float> u(model.head().action_width());
   return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
     seen.resize(norm ? spec.obs_bytes() : 0);
     return [&](const std::uint8_t* obs, float* action) {
-      if (norm) norm->normalize(reinterpret_cast<const float*>(obs), reinterpret_cast<float*>(seen.data()));
-      model.load_obs(norm ? seen.data() : obs, 1);
-      model.forward(false);
-      const float* row = model.policy_out().row(0).data();
-      if (stochastic)
-        head.sample(row, model.log_std().data(), rng, u.data());
-      else
-        head.mode(row, u.data());
-      head.env_action(u.data(), action);
+      env_action(model, norm, obs, seen, u, stochastic ? &rng : nullptr, action);
     };
   });
 }
@@ -173,14 +180,8 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
     return [&, dim = spec.action_dim](const std::uint8_t* obs, float* action) {
       std::fill(action, action + dim, 0.0f);
       for (std::size_t m = 0; m < members.size(); ++m) {
-        ActorCritic& model = *members[m]->model;
         Scratch& s = scratch[m];
-        const ObsNormalizer* norm = members[m]->norm.get();
-        if (norm) norm->normalize(reinterpret_cast<const float*>(obs), reinterpret_cast<float*>(s.seen.data()));
-        model.load_obs(norm ? s.seen.data() : obs, 1);
-        model.forward(false);
-        model.head().mode(model.policy_out().row(0).data(), s.u.data());
-        model.head().env_action(s.u.data(), s.a.data());
+        env_action(*members[m]->model, members[m]->norm.get(), obs, s.seen, s.u, nullptr, s.a.data());
         for (int j = 0; j < dim; ++j) action[j] += s.a[j] / static_cast<float>(members.size());
       }
     };
