@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -34,8 +35,10 @@ void append_line(const std::string& path, const std::string& line) {
 }
 
 void truncate_rows(const std::string& path, long last_update, bool jsonl) {
-  if (!std::filesystem::exists(path)) return;
-  std::ifstream f(path);
+  namespace fs = std::filesystem;
+  const bool gzipped = !fs::exists(path) && fs::exists(path + ".gz");
+  if (!fs::exists(path) && !gzipped) return;
+  std::istringstream f(read_file_or_gz(path));
   std::string line, out;
   bool first = true;
   while (std::getline(f, line)) {
@@ -52,6 +55,8 @@ void truncate_rows(const std::string& path, long last_update, bool jsonl) {
     if (!num.empty() && std::stol(num) <= last_update) out += line + "\n";
   }
   write_file_atomic(path, out);
+  // The plain file now holds every kept row and further rows are appended to it.
+  if (gzipped) fs::remove(path + ".gz");
 }
 
 void write_run_json(const std::string& dir, const std::string& command, const std::string& model_description) {

@@ -13,7 +13,8 @@ namespace kerb::util {
 // Appends to a file; throws naming it when the write fails (disk full).
 void append_line(const std::string& path, const std::string& line);
 // Keeps the header (CSV) and the rows whose first number (the update; in JSONL the first value) is
-// <= last_update.
+// <= last_update. A log kept gzipped (PATH missing, PATH.gz there) is restored to PATH, cut, and its
+// .gz removed, so a run compacted by scripts/compact-study.sh continues.
 void truncate_rows(const std::string& path, long last_update, bool jsonl);
 
 void write_run_json(const std::string& dir, const std::string& command, const std::string& model_description);

@@ -1,8 +1,10 @@
 // Short seeded Pendulum runs: learning improves the held-out return, and a run paused and resumed
 // from its checkpoint ends bit for bit where the uninterrupted run ends.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -60,7 +62,13 @@ TEST(Training, PendulumImprovesAndResumesBitForBit) {
 
   ASSERT_EQ(Trainer(quick(), b.string(), {"test"}).run(false, 30000), 0);
   EXPECT_LT(eval_means(b).size(), 3u);
+  // The paused run's logs compacted as a finished study's are (scripts/compact-study.sh): the
+  // resume restores them, so its logs still equal the straight run's.
+  ASSERT_EQ(std::system(("gzip -f " + (b / "episodes.csv").string() + " " + (b / "updates.csv").string()).c_str()), 0);
   ASSERT_EQ(Trainer(quick(), b.string(), {"test"}).run(true), 0);
+  EXPECT_FALSE(fs::exists(b / "episodes.csv.gz"));
+  const auto rows = [](const std::string& text) { return std::count(text.begin(), text.end(), '\n'); };
+  EXPECT_EQ(rows(read(a / "updates.csv")), rows(read(b / "updates.csv")));
   EXPECT_EQ(read(a / "model.bin"), read(b / "model.bin"));
   EXPECT_EQ(read(a / "eval.csv"), read(b / "eval.csv"));
   EXPECT_EQ(read(a / "episodes.csv"), read(b / "episodes.csv"));

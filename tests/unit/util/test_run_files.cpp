@@ -1,6 +1,7 @@
 // run.json and resumes.jsonl name the machine a run was made on, as valid JSON.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -33,5 +34,29 @@ TEST(RunFiles, RunJsonAndResumesNameTheCpu) {
 #if defined(__linux__) && defined(__x86_64__)
   EXPECT_NE(cpu, "unknown");  // x86 Linux names its processor in /proc/cpuinfo
 #endif
+  fs::remove_all(dir);
+}
+
+// A run's logs compacted to FILE.gz are restored when the run resumes: the rows up to the
+// checkpoint's update are kept, the .gz is gone, and later rows append to the plain file.
+TEST(RunFiles, ResumingAGzippedLogRestoresItCutAtTheCheckpoint) {
+  const fs::path dir = fs::temp_directory_path() / ("kerb_run_files_gz_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string csv = (dir / "updates.csv").string(), plain = (dir / "eval.csv").string();
+  kerb::util::write_file_atomic(csv, "update,step\n1,10\n2,20\n3,30\n");
+  ASSERT_EQ(std::system(("gzip -f " + csv).c_str()), 0);
+  ASSERT_FALSE(fs::exists(csv));
+  kerb::util::truncate_rows(csv, 2, false);
+  EXPECT_EQ(kerb::util::read_file(csv), "update,step\n1,10\n2,20\n");
+  EXPECT_FALSE(fs::exists(csv + ".gz"));
+  kerb::util::append_line(csv, "3,31\n");
+  EXPECT_EQ(kerb::util::read_file(csv), "update,step\n1,10\n2,20\n3,31\n");
+
+  // A plain log is cut as before, and a missing one stays missing.
+  kerb::util::write_file_atomic(plain, "update,step\n1,10\n2,20\n");
+  kerb::util::truncate_rows(plain, 1, false);
+  EXPECT_EQ(kerb::util::read_file(plain), "update,step\n1,10\n");
+  kerb::util::truncate_rows((dir / "episodes.csv").string(), 1, false);
+  EXPECT_FALSE(fs::exists(dir / "episodes.csv"));
   fs::remove_all(dir);
 }
