@@ -4,17 +4,34 @@
 # per-update and per-episode logs gzipped (updates.csv.gz, episodes.csv.gz; the report reads them
 # as they are). Drops updates.jsonl (the same numbers as updates.csv), the per-run curve.png (the
 # study's plots draw every run) and model.bin, except for the runs named with --keep-weights.
-# Unfinished runs (no result.json) are left alone, so they still resume.
-#   scripts/compact-study.sh results/STUDY [--keep-weights RUN_ID ...]
+# Unfinished runs (no result.json) are left alone, so they still resume; with --hand-over they are
+# compacted too, for handing a paused study to another machine: their logs gzipped (updates.jsonl
+# included), checkpoint.bin kept, model.bin and curve.png dropped (a resume rewrites both). Only a
+# ppo-train or dqn-train that restores gzipped logs on resuming (from commit c89841e) can continue
+# such a run.
+#   scripts/compact-study.sh results/STUDY [--hand-over] [--keep-weights RUN_ID ...]
 set -euo pipefail
-dir=${1:?usage: scripts/compact-study.sh results/STUDY [--keep-weights RUN_ID ...]}
+usage="usage: scripts/compact-study.sh results/STUDY [--hand-over] [--keep-weights RUN_ID ...]"
+dir=${1:?$usage}
 shift
+hand_over=0
+if [ "${1:-}" = --hand-over ]; then hand_over=1; shift; fi
 keep=()
-if [ "${1:-}" = --keep-weights ]; then shift; keep=("$@"); fi
+if [ "${1:-}" = --keep-weights ]; then shift; keep=("$@"); elif [ $# -gt 0 ]; then echo "$usage" >&2; exit 2; fi
+[ -d "$dir/runs" ] || { echo "compact-study: no runs/ under '$dir'" >&2; exit 2; }
 n=0
+m=0
 for run in "$dir"/runs/*/; do
   run=${run%/}
-  [ -f "$run/result.json" ] || continue
+  if [ ! -f "$run/result.json" ]; then
+    [ "$hand_over" = 1 ] || continue
+    for f in updates.csv episodes.csv updates.jsonl; do
+      [ -f "$run/$f" ] && gzip -9 -f "$run/$f"
+    done
+    rm -f "$run/curve.png" "$run/model.bin"
+    m=$((m + 1))
+    continue
+  fi
   for f in updates.csv episodes.csv; do
     [ -f "$run/$f" ] && gzip -9 -f "$run/$f"
   done
@@ -23,4 +40,4 @@ for run in "$dir"/runs/*/; do
   if ! printf '%s\n' "${keep[@]}" | grep -qx "$id"; then rm -f "$run/model.bin"; fi
   n=$((n + 1))
 done
-echo "compact-study: $n finished runs of $dir compacted"
+echo "compact-study: $n finished runs of $dir compacted$([ "$hand_over" = 1 ] && echo ", $m unfinished ones for hand-over")"
