@@ -15,14 +15,15 @@ EpisodeTrace::EpisodeTrace(std::string path, const EnvSpec& spec) : path_(std::m
     const bool named = spec.action_names.size() == static_cast<std::size_t>(action_width_);
     for (int j = 0; j < action_width_; ++j) header += named ? "," + spec.action_names[j] : fmt::format(",a{}", j);
   }
-  csv_ = header + ",reward,tiles_visited,off_road,wrong_way,standing\n";
+  csv_ = header + ",reward,tiles_visited,off_road,wrong_way,standing,tiles_skipped\n";
 }
 
 void EpisodeTrace::on_result(int episode_index, const float* action, const EnvStep& r) {
   if (episode_index != episode_) return;
   csv_ += fmt::format("{}", steps_++);
   for (int j = 0; j < action_width_; ++j) csv_ += fmt::format(",{}", action[j]);
-  csv_ += fmt::format(",{},{},{:d},{:d},{:d}\n", r.true_reward, r.tiles_visited, r.off_road, r.wrong_way, r.standing);
+  csv_ += fmt::format(",{},{},{:d},{:d},{:d},{}\n", r.true_reward, r.tiles_visited, r.off_road, r.wrong_way, r.standing,
+                      r.tiles_skipped);
 }
 
 void EpisodeTrace::on_end(int episode_index) {

@@ -2,7 +2,8 @@
 // One episode step by step, as CSV: what the policy did and what the env answered, for looking
 // into how a track was lost (`ppo-eval --trace`). One row per agent step:
 //   step, the action (its components as the env names them: steer, gas, brake on CarRacing; else
-//   a0, a1, ...; action on a discrete env), reward (the env's true reward), tiles_visited, off_road, wrong_way, standing
+//   a0, a1, ...; action on a discrete env), reward (the env's true reward), tiles_visited, off_road, wrong_way, standing,
+//   tiles_skipped (in this step)
 // The file is written atomically when the episode ends; an episode that never ends writes nothing.
 #include <memory>
 #include <string>

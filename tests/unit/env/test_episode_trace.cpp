@@ -47,7 +47,8 @@ TEST(EpisodeTrace, PendulumRowsAreTheSecondEpisodesStepsAndSumToItsReturn) {
   const EpisodeScores s = play_episodes(env, 3, 7, act, observer);
   const auto rows = read_csv(path);
   ASSERT_EQ(rows.size(), 51u);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"step", "a0", "reward", "tiles_visited", "off_road", "wrong_way", "standing"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"step", "a0", "reward", "tiles_visited", "off_road", "wrong_way", "standing",
+                                               "tiles_skipped"}));
   double sum = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     EXPECT_EQ(std::stoi(rows[i][0]), static_cast<int>(i - 1));
@@ -76,19 +77,21 @@ TEST(EpisodeTrace, CarRacingRowsAgreeWithTheEpisodesCounts) {
   const auto rows = read_csv(path);
   ASSERT_EQ(rows.size(), static_cast<std::size_t>(s.lengths[0]) + 1);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"step", "steer", "gas", "brake", "reward", "tiles_visited", "off_road",
-                                               "wrong_way", "standing"}));
-  int off_road = 0, wrong_way = 0, standing = 0, tiles = 0;
+                                               "wrong_way", "standing", "tiles_skipped"}));
+  int off_road = 0, wrong_way = 0, standing = 0, skipped = 0, tiles = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     EXPECT_EQ(std::stof(rows[i][2]), 1.f);
     const int now = std::stoi(rows[i][5]);
     EXPECT_GE(now, tiles);  // tiles once visited stay visited
     tiles = now;
     off_road += std::stoi(rows[i][6]), wrong_way += std::stoi(rows[i][7]), standing += std::stoi(rows[i][8]);
+    skipped += std::stoi(rows[i][9]);
   }
   EXPECT_GT(tiles, 0);
   EXPECT_GT(off_road, 0);
   EXPECT_EQ(off_road, s.off_road_steps[0]);
   EXPECT_EQ(wrong_way, s.wrong_way_steps[0]);
   EXPECT_EQ(standing, s.standing_steps[0]);
+  EXPECT_EQ(skipped, s.skipped_tiles[0]);
   fs::remove(path);
 }
