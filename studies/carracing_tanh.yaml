@@ -18,7 +18,7 @@ base:
   continuous: true
 configs:
   - {name: tanh, distribution: tanh_gaussian}
-seeds: 2
+seeds: 4
 budget: 2000000
 eval: {every: 100000, episodes: 10}
 workers: 2
