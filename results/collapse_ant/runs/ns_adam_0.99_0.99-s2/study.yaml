@@ -14,6 +14,7 @@ friction_high: 2
 no_progress_steps: 0
 wrong_way_steps: 0
 grass_penalty: 0
+skip_penalty: 0
 progress_plane: 0
 rollout_steps: 2048
 epochs: 10
