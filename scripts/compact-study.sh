@@ -23,19 +23,21 @@ n=0
 m=0
 for run in "$dir"/runs/*/; do
   run=${run%/}
-  if [ ! -f "$run/result.json" ]; then
-    [ "$hand_over" = 1 ] || continue
-    for f in updates.csv episodes.csv updates.jsonl; do
-      [ -f "$run/$f" ] && gzip -9 -f "$run/$f"
-    done
-    rm -f "$run/curve.png" "$run/model.bin"
+  finished=0
+  [ -f "$run/result.json" ] && finished=1
+  [ "$finished" = 1 ] || [ "$hand_over" = 1 ] || continue
+  logs=(updates.csv episodes.csv)
+  [ "$finished" = 1 ] || logs+=(updates.jsonl)  # a resumed run appends to it; a finished one drops it
+  for f in "${logs[@]}"; do
+    [ -f "$run/$f" ] && gzip -9 -f "$run/$f"
+  done
+  rm -f "$run/curve.png"
+  if [ "$finished" = 0 ]; then
+    rm -f "$run/model.bin"  # the checkpoint holds the weights; the resume rewrites model.bin
     m=$((m + 1))
     continue
   fi
-  for f in updates.csv episodes.csv; do
-    [ -f "$run/$f" ] && gzip -9 -f "$run/$f"
-  done
-  rm -f "$run/updates.jsonl" "$run/curve.png" "$run/checkpoint.bin"
+  rm -f "$run/updates.jsonl" "$run/checkpoint.bin"
   id=$(basename "$run")
   if ! printf '%s\n' "${keep[@]}" | grep -qx "$id"; then rm -f "$run/model.bin"; fi
   n=$((n + 1))

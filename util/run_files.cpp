@@ -36,8 +36,8 @@ void append_line(const std::string& path, const std::string& line) {
 
 void truncate_rows(const std::string& path, long last_update, bool jsonl) {
   namespace fs = std::filesystem;
-  const bool gzipped = !fs::exists(path) && fs::exists(path + ".gz");
-  if (!fs::exists(path) && !gzipped) return;
+  const bool plain = fs::exists(path), gzipped = !plain && fs::exists(path + ".gz");
+  if (!plain && !gzipped) return;
   std::istringstream f(read_file_or_gz(path));
   std::string line, out;
   bool first = true;
