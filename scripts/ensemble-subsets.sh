@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Scores every K-member subset of the given runs driving as one (ppo-eval --ensemble) on the same
 # held-out tracks, one JSON per subset named by its members' positions in the list (k6_012345 holds
-# the first six runs), so how an ensemble's score depends on its size can be read off
-# without choosing the members by hand; the last line summarises the subsets' means, spreads and
-# IQMs. PPO_EVAL, EPISODES (100) and SEED (ppo-eval's first held-out track) may be set in the
-# environment.
+# the first six runs), so how an ensemble's score depends on its size can be read off without
+# choosing the members by hand. The last line summarises the subsets as a markdown table row
+# (means, spreads, IQMs, how many pass 880 with std <= 60, tracks under 750, laps finished).
+# PPO_EVAL, EPISODES (100) and SEED (ppo-eval's first held-out track) may be set in the environment.
 #   scripts/ensemble-subsets.sh K OUT_DIR RUN_DIR RUN_DIR ...
 set -euo pipefail
 usage="usage: scripts/ensemble-subsets.sh K OUT_DIR RUN_DIR RUN_DIR ..."
@@ -40,9 +40,16 @@ python3 - "$out" "$k" <<'PY'
 import glob, json, statistics, sys
 out, k = sys.argv[1:]
 evals = [json.load(open(p)) for p in sorted(glob.glob(f"{out}/k{k}_*.json"))]
+def span(values, fmt="{:.1f}"):
+    return f"{fmt.format(min(values))} to {fmt.format(max(values))}"
 means = [e["mean"] for e in evals]
 stds = [e["std"] for e in evals]
 iqms = [e["distribution"]["iqm"] for e in evals]
-print(f"k{k}: {len(evals)} subsets, mean {statistics.mean(means):.1f} (subsets {min(means):.1f} to {max(means):.1f}), "
-      f"std {min(stds):.1f} to {max(stds):.1f}, IQM {min(iqms):.1f} to {max(iqms):.1f}")
+lost = [sum(r < 750 for r in e["returns"]) for e in evals]
+laps = [100 * e["lap_finished_rate"] for e in evals]
+bar = sum(e["mean"] >= 880 and e["std"] <= 60 for e in evals)
+# A row of results/carracing_tanh_4m/README.md's table: members, subsets, mean of the means, means,
+# std, IQM, subsets at >= 880 with std <= 60 (the project's CarRacing bar), tracks under 750, laps.
+print(f"| {k} | {len(evals)} | {statistics.mean(means):.1f} | {span(means)} | {span(stds)} | {span(iqms)} | "
+      f"{bar} of {len(evals)} | {span(lost, '{}')} | {span(laps, '{:.0f}%')} |")
 PY
