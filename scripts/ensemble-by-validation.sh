@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Chooses an ensemble's members without touching the held-out tracks: scores each run alone on
+# the validation tracks (1e9 .., the tracks of the periodic evaluations during training), keeps the
+# K with the highest validation mean, and drives those K as one (ppo-eval --ensemble) on the
+# held-out tracks (2e9 ..). Writes, under OUT_DIR:
+#   validation/<run>.json    each run alone on the validation tracks (kept and reused if present;
+#                            VALIDATION_DIR puts them elsewhere, to share them between selections)
+#   selection.txt            the runs ranked by validation mean; the first K are the members
+#   best<K>_eval<EPISODES>[_seed<SEED>].json   the K as one on the held-out tracks, and
+#   best<K>[_seed<SEED>]_worst.gif             its worst episode
+# The last line is the ensemble's markdown table row (members, mean +- std, IQM, laps finished,
+# tracks under 750, worst). PPO_EVAL, EPISODES (100), VALIDATION_SEED (1000000000) and
+# SEED (ppo-eval's first held-out track) may be set in the environment.
+#   scripts/ensemble-by-validation.sh K OUT_DIR RUN_DIR RUN_DIR ...
+set -euo pipefail
+usage="usage: scripts/ensemble-by-validation.sh K OUT_DIR RUN_DIR RUN_DIR ..."
+k=${1:?$usage}
+out=${2:?$usage}
+shift 2
+runs=("$@")
+n=${#runs[@]}
+[[ "$k" =~ ^[0-9]+$ ]] && [ "$k" -ge 1 ] && [ "$k" -le "$n" ] \
+  || { echo "ensemble-by-validation: K must be from 1 to the number of runs ($n)" >&2; exit 2; }
+declare -A seen=()
+for r in "${runs[@]}"; do
+  [ -f "$r/model.bin" ] || { echo "ensemble-by-validation: $r has no model.bin" >&2; exit 2; }
+  name=$(basename "$r")
+  [ -z "${seen[$name]:-}" ] \
+    || { echo "ensemble-by-validation: two runs are named $name; their validation files would clash" >&2; exit 2; }
+  seen[$name]=1
+done
+eval_bin=${PPO_EVAL:-build/ppo/ppo-eval}
+episodes=${EPISODES:-100}
+vdir=${VALIDATION_DIR:-$out/validation}
+mkdir -p "$out" "$vdir"
+run_eval() {  # LOG ARGS...: one ppo-eval call, its last lines shown if it fails
+  local log=$1
+  shift
+  "$eval_bin" "$@" --episodes "$episodes" --threads 1 > "$log" 2>&1 \
+    || { echo "ensemble-by-validation: ppo-eval $* failed:" >&2; tail -5 "$log" >&2; exit 1; }
+}
+for r in "${runs[@]}"; do
+  json="$vdir/$(basename "$r").json"
+  [ -f "$json" ] || run_eval "$out/.log" --checkpoint "$r" --seed "${VALIDATION_SEED:-1000000000}" --out "$json"
+done
+# Rank by validation mean (ties keep the order given), and keep the first K.
+mapfile -t ranked < <(python3 - "$vdir" "$episodes" "${runs[@]}" <<'PY'
+import json, os, sys
+vdir, episodes, runs = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
+scored = []
+for i, run in enumerate(runs):
+    path = f"{vdir}/{os.path.basename(run)}.json"
+    e = json.load(open(path))
+    if e["episodes"] != episodes:
+        sys.exit(f"ensemble-by-validation: {path} has {e['episodes']} episodes, not {episodes}; "
+                 f"remove it to re-score the run")
+    scored.append((-e["mean"], i, run, e["mean"]))
+for _, _, run, mean in sorted(scored):
+    print(f"{run} {mean:.1f}")
+PY
+)
+printf '%s\n' "${ranked[@]}" > "$out/selection.txt"
+members=()
+for line in "${ranked[@]:0:$k}"; do members+=("${line% *}"); done
+seed_args=() tag=""
+[ -n "${SEED:-}" ] && seed_args=(--seed "$SEED") && tag="_seed$SEED"
+json="$out/best${k}_eval${episodes}${tag}.json"
+extra=()
+[ "$k" -gt 1 ] && extra=(--ensemble "${members[@]:1}")
+run_eval "$out/.log" --checkpoint "${members[0]}" "${extra[@]}" "${seed_args[@]}" --out "$json" \
+  --worst-video "$out/best${k}${tag}_worst.gif"
+rm -f "$out/.log"
+python3 - "$json" "$k" <<'PY'
+import json, sys
+path, k = sys.argv[1:]
+e = json.load(open(path))
+d = e["distribution"]
+lost = sum(r < 750 for r in e["returns"])
+worst = e["worst"][0]
+print(f"| best {k} | {e['mean']:.1f} ± {e['std']:.1f} | {d['iqm']:.1f} | {100 * e['lap_finished_rate']:.0f}% | "
+      f"{lost} | {worst['return']:.1f} (track {worst['seed']}) |")
+PY
