@@ -109,6 +109,11 @@ target_compile_definitions(kerb_slurm_tests PRIVATE KERB_PPO_TRAIN_BIN="$<TARGET
 add_dependencies(kerb_slurm_tests ppo-train study)
 gtest_discover_tests(kerb_slurm_tests PROPERTIES LABELS slurm RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
 
+# The scripts that handle results: scripts/compact-study.sh deletes weights only when asked.
+add_test(NAME scripts.compact_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_compact_study.sh
+  ${PROJECT_SOURCE_DIR}/scripts/compact-study.sh)
+set_tests_properties(scripts.compact_study PROPERTIES LABELS unit)
+
 # cmake --install into a temporary prefix, then tests/consumer built with find_package(Kerb).
 add_test(NAME install.consumer COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-install.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(install.consumer PROPERTIES LABELS install)
