@@ -32,6 +32,7 @@ done
 eval_bin=${PPO_EVAL:-build/ppo/ppo-eval}
 episodes=${EPISODES:-100}
 vdir=${VALIDATION_DIR:-$out/validation}
+vseed=${VALIDATION_SEED:-1000000000}
 mkdir -p "$out" "$vdir"
 run_eval() {  # LOG ARGS...: one ppo-eval call, its last lines shown if it fails
   local log=$1
@@ -41,24 +42,26 @@ run_eval() {  # LOG ARGS...: one ppo-eval call, its last lines shown if it fails
 }
 for r in "${runs[@]}"; do
   json="$vdir/$(basename "$r").json"
-  [ -f "$json" ] || run_eval "$out/.log" --checkpoint "$r" --seed "${VALIDATION_SEED:-1000000000}" --out "$json"
+  [ -f "$json" ] || run_eval "$out/.log" --checkpoint "$r" --seed "$vseed" --out "$json"
 done
-# Rank by validation mean (ties keep the order given), and keep the first K.
-mapfile -t ranked < <(python3 - "$vdir" "$episodes" "${runs[@]}" <<'PY'
+# Rank by validation mean (ties keep the order given), and keep the first K. A reused validation
+# file must have scored the same tracks.
+ranking=$(python3 - "$vdir" "$episodes" "$vseed" "${runs[@]}" <<'PY'
 import json, os, sys
-vdir, episodes, runs = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
+vdir, episodes, vseed, runs = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4:]
 scored = []
 for i, run in enumerate(runs):
     path = f"{vdir}/{os.path.basename(run)}.json"
     e = json.load(open(path))
-    if e["episodes"] != episodes:
-        sys.exit(f"ensemble-by-validation: {path} has {e['episodes']} episodes, not {episodes}; "
-                 f"remove it to re-score the run")
+    if e["episodes"] != episodes or e["first_seed"] != vseed:
+        sys.exit(f"ensemble-by-validation: {path} scored {e['episodes']} tracks from {e['first_seed']}, "
+                 f"not {episodes} from {vseed}; remove it to re-score the run")
     scored.append((-e["mean"], i, run, e["mean"]))
 for _, _, run, mean in sorted(scored):
     print(f"{run} {mean:.1f}")
 PY
 )
+mapfile -t ranked <<< "$ranking"
 printf '%s\n' "${ranked[@]}" > "$out/selection.txt"
 members=()
 for line in "${ranked[@]:0:$k}"; do members+=("${line% *}"); done
