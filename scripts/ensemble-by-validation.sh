@@ -8,9 +8,10 @@
 #   selection.txt            the runs ranked by validation mean; the first K are the members
 #   best<K>_eval<EPISODES>[_seed<SEED>].json   the K as one on the held-out tracks, and
 #   best<K>[_seed<SEED>]_worst.gif             its worst episode
-# The last line is the ensemble's markdown table row (members, mean +- std, IQM, laps finished,
-# tracks under 750, worst). PPO_EVAL, EPISODES (100), VALIDATION_SEED (1000000000) and
-# SEED (ppo-eval's first held-out track) may be set in the environment.
+# The last line is the ensemble's row of `study evals` (mean +- std and its CI, median, IQM with its
+# CI, laps finished, tracks under 750, episodes skipping tiles). PPO_EVAL, STUDY, EPISODES (100),
+# VALIDATION_SEED (1000000000) and SEED (ppo-eval's first held-out track) may be set in the
+# environment.
 #   scripts/ensemble-by-validation.sh K OUT_DIR RUN_DIR RUN_DIR ...
 set -euo pipefail
 usage="usage: scripts/ensemble-by-validation.sh K OUT_DIR RUN_DIR RUN_DIR ..."
@@ -30,6 +31,7 @@ for r in "${runs[@]}"; do
   seen[$name]=1
 done
 eval_bin=${PPO_EVAL:-build/ppo/ppo-eval}
+study_bin=${STUDY:-build/studies/study}
 episodes=${EPISODES:-100}
 vdir=${VALIDATION_DIR:-$out/validation}
 vseed=${VALIDATION_SEED:-1000000000}
@@ -73,13 +75,4 @@ extra=()
 run_eval "$out/.log" --checkpoint "${members[0]}" "${extra[@]}" "${seed_args[@]}" --out "$json" \
   --worst-video "$out/best${k}${tag}_worst.gif"
 rm -f "$out/.log"
-python3 - "$json" "$k" <<'PY'
-import json, sys
-path, k = sys.argv[1:]
-e = json.load(open(path))
-d = e["distribution"]
-lost = sum(r < 750 for r in e["returns"])
-worst = e["worst"][0]
-print(f"| best {k} | {e['mean']:.1f} ± {e['std']:.1f} | {d['iqm']:.1f} | {100 * e['lap_finished_rate']:.0f}% | "
-      f"{lost} | {worst['return']:.1f} (track {worst['seed']}) |")
-PY
+"$study_bin" evals "$json" | tail -n 1
