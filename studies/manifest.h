@@ -20,7 +20,7 @@ struct RunRecord {
   RunStatus status = RunStatus::kPending;
   int exit_code = 0, attempts = 0;
   std::string config_hash, started, ended, message;
-  double wall_s = 0;  // over all attempts
+  double wall_s = 0;  // over the attempts since the last fresh start (a resume adds; a fresh start resets)
 };
 
 struct Manifest {

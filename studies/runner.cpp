@@ -336,6 +336,9 @@ class LocalRunner {
     auto& r = m_.runs[run->id];
     r.status = RunStatus::kRunning;
     r.attempts += 1;
+    // A fresh start trains from step 0, so an earlier attempt's time (a run that failed before its
+    // first checkpoint, or whose directory was removed) is no part of this run's.
+    if (!resume) r.wall_s = 0;
     r.started = now_utc();
     r.message.clear();
     const pid_t pid = spawn(args, dir + "/log.txt", spec_.workers > 1);

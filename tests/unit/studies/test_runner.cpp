@@ -150,6 +150,32 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
   fs::remove_all(dir);
 }
 
+TEST(StudyRunner, AFreshRestartCountsOnlyItsOwnWallTime) {
+  const fs::path dir = fresh_dir("restart");
+  // The first attempt spends a second and fails before any checkpoint; the second trains from step 0.
+  const std::string wrapper = (dir / "ppo-train-wrapper").string(), marker = (dir / "failed_once").string();
+  kerb::util::write_file_atomic(wrapper, "#!/bin/sh\n[ -f " + marker + " ] || { touch " + marker +
+                                             "; sleep 1; exit 9; }\nexec " + KERB_PPO_TRAIN_BIN + " \"$@\"\n");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const StudySpec s = write_and_load(dir, tiny_study((dir / "out").string(), 8192, 1));
+  std::ostringstream log;
+  RunOptions opt;
+  opt.ppo_train = wrapper;
+  opt.report = false;
+  ASSERT_EQ(run_study(s, opt, log), 2) << log.str();
+  ASSERT_EQ(manifest(s)["runs"]["adam-s1"]["status"], "failed");
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_study(s, opt, log), 0) << log.str();
+  const double second_call = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NE(log.str().find("start adam-s1 (fresh)"), std::string::npos) << log.str();
+  const auto m = manifest(s);
+  EXPECT_EQ(m["runs"]["adam-s1"]["attempts"], 2);  // both launches are on record
+  EXPECT_LE(m["runs"]["adam-s1"]["wall_s"].get<double>(), second_call);
+  const auto result = nlohmann::json::parse(kerb::util::read_file(s.out + "/runs/adam-s1/result.json"));
+  EXPECT_EQ(result["wall_s"], m["runs"]["adam-s1"]["wall_s"]);
+  fs::remove_all(dir);
+}
+
 // --only runs the chosen runs and leaves the others untouched; the report still covers the study.
 TEST(StudyRunner, OnlyRunsTheChosenRunsAndReportsTheWholeStudy) {
   const fs::path dir = fresh_dir("only");
