@@ -164,10 +164,11 @@ TEST(StudyRunner, AFreshRestartCountsOnlyItsOwnWallTime) {
   opt.report = false;
   ASSERT_EQ(run_study(s, opt, log), 2) << log.str();
   ASSERT_EQ(manifest(s)["runs"]["adam-s1"]["status"], "failed");
+  std::ostringstream second_log;
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(run_study(s, opt, log), 0) << log.str();
+  ASSERT_EQ(run_study(s, opt, second_log), 0) << second_log.str();
   const double second_call = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_NE(log.str().find("start adam-s1 (fresh)"), std::string::npos) << log.str();
+  EXPECT_NE(second_log.str().find("start adam-s1 (fresh)"), std::string::npos) << second_log.str();
   const auto m = manifest(s);
   EXPECT_EQ(m["runs"]["adam-s1"]["attempts"], 2);  // both launches are on record
   EXPECT_LE(m["runs"]["adam-s1"]["wall_s"].get<double>(), second_call);
