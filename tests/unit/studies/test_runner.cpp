@@ -50,16 +50,21 @@ StudySpec write_and_load(const fs::path& dir, const std::string& text) {
 
 nlohmann::json manifest(const StudySpec& s) { return nlohmann::json::parse(kerb::util::read_file(s.out + "/manifest.json")); }
 
+// A ppo-train for the study that runs the shell lines `before` first, then the real ppo-train.
+std::string ppo_train_wrapper(const fs::path& dir, const std::string& before) {
+  const std::string path = (dir / "ppo-train-wrapper").string();
+  kerb::util::write_file_atomic(path, "#!/bin/sh\n" + before + "\nexec " + KERB_PPO_TRAIN_BIN + " \"$@\"\n");
+  fs::permissions(path, fs::perms::owner_all);
+  return path;
+}
+
 }  // namespace
 
 TEST(StudyRunner, FailedRunIsRecordedAndTheStudyGoesOn) {
   const fs::path dir = fresh_dir("fail");
   // A wrapper that breaks the runs of config "bad" and passes the rest to the real ppo-train.
-  const std::string wrapper = (dir / "ppo-train-wrapper").string();
-  kerb::util::write_file_atomic(wrapper, std::string("#!/bin/sh\ncase \"$*\" in *runs/bad-*) echo 'deliberate failure' "
-                                                    ">&2; exit 9;; esac\nexec ") +
-                                            KERB_PPO_TRAIN_BIN + " \"$@\"\n");
-  fs::permissions(wrapper, fs::perms::owner_all);
+  const std::string wrapper =
+      ppo_train_wrapper(dir, "case \"$*\" in *runs/bad-*) echo 'deliberate failure' >&2; exit 9;; esac");
   const StudySpec s = write_and_load(dir, tiny_study((dir / "out").string(), 8192, 1, "  - {name: bad, clip: 0.3}\n"));
   std::ostringstream log;
   RunOptions opt;
@@ -153,10 +158,9 @@ TEST(StudyRunner, SigkillThenRerunResumesWithoutRedoingFinishedRuns) {
 TEST(StudyRunner, AFreshRestartCountsOnlyItsOwnWallTime) {
   const fs::path dir = fresh_dir("restart");
   // The first attempt spends a second and fails before any checkpoint; the second trains from step 0.
-  const std::string wrapper = (dir / "ppo-train-wrapper").string(), marker = (dir / "failed_once").string();
-  kerb::util::write_file_atomic(wrapper, "#!/bin/sh\n[ -f " + marker + " ] || { touch " + marker +
-                                             "; sleep 1; exit 9; }\nexec " + KERB_PPO_TRAIN_BIN + " \"$@\"\n");
-  fs::permissions(wrapper, fs::perms::owner_all);
+  const std::string marker = (dir / "failed_once").string();
+  const std::string wrapper =
+      ppo_train_wrapper(dir, "[ -f " + marker + " ] || { touch " + marker + "; sleep 1; exit 9; }");
   const StudySpec s = write_and_load(dir, tiny_study((dir / "out").string(), 8192, 1));
   std::ostringstream log;
   RunOptions opt;
