@@ -45,6 +45,8 @@ const util::KeyRegistry<PpoConfig>& registry() {
       KERB_KEY_FLOAT(PpoConfig, skip_penalty,
                      "training aid: the learner loses this many tile rewards per tile the car skips, as when it cuts a corner (0 off)"),
       KERB_KEY_INT(PpoConfig, progress_plane, "carracing: an input channel of the agent steps since the last new tile, saturating at N (0 off; also in evaluation)"),
+      KERB_KEY_BOOL(PpoConfig, indicator_bar,
+                    "carracing: keep the indicator bar (speed, ABS, steering, gyro), the whole frame resized to 84x84 (false: cropped away; also in evaluation)"),
       KERB_KEY_INT(PpoConfig, rollout_steps, "steps per env per update"),
       KERB_KEY_INT(PpoConfig, epochs, "passes over each rollout"),
       KERB_KEY_INT(PpoConfig, minibatches, "minibatches per epoch"),
@@ -141,6 +143,7 @@ void validate(const PpoConfig& c) {
   need(c.skip_penalty == 0 || c.env == "carracing", "skip_penalty", "is for carracing, not " + c.env);
   need(c.progress_plane >= 0 && c.progress_plane <= 100'000, "progress_plane", "must be in [0, 100000] (0 off)");
   need(c.progress_plane == 0 || c.env == "carracing", "progress_plane", "is for carracing, not " + c.env);
+  need(!c.indicator_bar || c.env == "carracing", "indicator_bar", "is for carracing, not " + c.env);
   need(c.floor_friction > 0 && c.floor_friction <= 100, "floor_friction", "must be in (0, 100]");
   need(c.friction_change_every >= 0, "friction_change_every", "must be >= 0 (0 off)");
   need(c.friction_low > 0 && c.friction_high >= c.friction_low && c.friction_high <= 100, "friction_low",

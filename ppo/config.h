@@ -38,6 +38,10 @@ struct PpoConfig {
   // carracing: an input channel holding the agent steps since the last new tile, saturating at
   // this count (env::AgentObs; 0 off). An input, so evaluation sees it too.
   int progress_plane = 0;
+  // carracing: keep the frame's indicator bar (speed, the four wheels' ABS, steering, gyro) by
+  // area-resizing the whole 96x96 frame to 84x84, instead of the report's crop that drops it
+  // (env::GrayLayout). An input, so evaluation sees it too.
+  bool indicator_bar = false;
   // PPO
   int rollout_steps = 128;  // per env
   int epochs = 4;

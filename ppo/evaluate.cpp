@@ -37,6 +37,7 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation) {
   p.frame_skip = cfg.frame_skip;
   p.stack = cfg.frame_stack;
   p.zoom_frames = cfg.zoom_frames;
+  p.layout = cfg.indicator_bar ? env::GrayLayout::kResize : env::GrayLayout::kCrop;
   env::TrainingAids aids;
   if (!for_evaluation) {
     aids.no_progress_steps = cfg.no_progress_steps;
@@ -154,7 +155,7 @@ void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::s
   for (std::size_t i = 1; i < cfgs.size(); ++i) {
     const PpoConfig& b = cfgs[i];
     // What the members must share: the env and the observation they are given.
-    for (const char* key : {"env", "continuous", "frame_skip", "frame_stack", "zoom_frames", "progress_plane"})
+    for (const char* key : {"env", "continuous", "frame_skip", "frame_stack", "zoom_frames", "progress_plane", "indicator_bar"})
       if (get_key(a, key) != get_key(b, key))
         throw std::invalid_argument("ensemble: '" + dirs[i] + "' has " + key + " " + get_key(b, key) + " but '" +
                                     dirs[0] + "' has " + get_key(a, key) + "; its members must share the env and its observation");

@@ -57,6 +57,9 @@ TEST(Config, ErrorsNameTheKeyOrLine) {
   c = defaults_for("hopper");
   c.progress_plane = 20;
   EXPECT_NE(error_of([&] { validate(c); }).find("'progress_plane' is for carracing, not hopper"), std::string::npos);
+  c = defaults_for("ant");
+  c.indicator_bar = true;
+  EXPECT_NE(error_of([&] { validate(c); }).find("'indicator_bar' is for carracing, not ant"), std::string::npos);
   c = defaults_for("carracing");
   c.progress_plane = -1;
   EXPECT_NE(error_of([&] { validate(c); }).find("'progress_plane' must be in [0, 100000]"), std::string::npos);

@@ -65,6 +65,9 @@ TEST(Ensemble, MembersMustShareTheEnvAndItsObservation) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'run2' has frame_stack 2"), std::string::npos) << e.what();
   }
+  b = a;
+  b.indicator_bar = true;  // the same frames, drawn with the bar: another observation
+  EXPECT_THROW(check_ensemble({a, b}, {"run1", "run2"}), std::invalid_argument);
   const PpoConfig discrete = defaults_for("carracing", false);
   const Policy d = make_policy(discrete);
   EXPECT_THROW(evaluate_ensemble({&d, &d}, discrete, 1, 7), std::invalid_argument);
