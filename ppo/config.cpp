@@ -128,6 +128,10 @@ void validate(const PpoConfig& c) {
   auto need = [](bool ok, const std::string& key, const std::string& what) {
     if (!ok) throw std::invalid_argument("config key '" + key + "' " + what);
   };
+  // The CarRacing-only keys: any value but their off state on another task is an error.
+  auto carracing_only = [&](bool used, const std::string& key) {
+    need(!used || c.env == "carracing", key, "is for carracing, not " + c.env);
+  };
   need(c.env == "carracing" || c.env == "pendulum" || is_locomotion(c.env), "env",
        "must be carracing, pendulum, hopper, walker2d, halfcheetah or ant, got '" + c.env + "'");
   need(c.total_steps > 0 && c.total_steps <= 1'000'000'000'000, "total_steps", "must be in [1, 1e12]");
@@ -138,12 +142,12 @@ void validate(const PpoConfig& c) {
   need(c.zoom_frames >= 0 && c.zoom_frames <= 100'000, "zoom_frames", "must be in [0, 100000]");
   need(c.no_progress_steps >= 0, "no_progress_steps", "must be >= 0 (0 off)");
   need(c.wrong_way_steps >= 0, "wrong_way_steps", "must be >= 0 (0 off)");
-  need(c.wrong_way_steps == 0 || c.env == "carracing", "wrong_way_steps", "is for carracing, not " + c.env);
+  carracing_only(c.wrong_way_steps != 0, "wrong_way_steps");
   need(c.skip_penalty >= 0 && c.skip_penalty <= 100, "skip_penalty", "must be in [0, 100] tile rewards (0 off)");
-  need(c.skip_penalty == 0 || c.env == "carracing", "skip_penalty", "is for carracing, not " + c.env);
+  carracing_only(c.skip_penalty != 0, "skip_penalty");
   need(c.progress_plane >= 0 && c.progress_plane <= 100'000, "progress_plane", "must be in [0, 100000] (0 off)");
-  need(c.progress_plane == 0 || c.env == "carracing", "progress_plane", "is for carracing, not " + c.env);
-  need(!c.indicator_bar || c.env == "carracing", "indicator_bar", "is for carracing, not " + c.env);
+  carracing_only(c.progress_plane != 0, "progress_plane");
+  carracing_only(c.indicator_bar, "indicator_bar");
   need(c.floor_friction > 0 && c.floor_friction <= 100, "floor_friction", "must be in (0, 100]");
   need(c.friction_change_every >= 0, "friction_change_every", "must be >= 0 (0 off)");
   need(c.friction_low > 0 && c.friction_high >= c.friction_low && c.friction_high <= 100, "friction_low",

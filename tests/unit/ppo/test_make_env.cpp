@@ -22,10 +22,12 @@ TEST(MakeEnv, TheIndicatorBarIsInTheObservationOnlyWhenAskedFor) {
       env->reset(0, obs.data());
       // The newest frame's bottom rows: the bar is black below its gauges; the cropped frame shows
       // grass and road there (luminance ~ 100-165).
-      const std::uint8_t* newest = obs.data() + (c.frame_stack - 1) * 84 * 84;
+      const auto& shape = env->spec().obs_shape;  // (stack, rows, cols), oldest frame first
+      const int rows = shape[1], cols = shape[2];
+      const std::uint8_t* newest = obs.data() + static_cast<std::size_t>(shape[0] - 1) * rows * cols;
       double bottom = 0;
-      for (int x = 0; x < 84; ++x) bottom += newest[83 * 84 + x];
-      bottom /= 84;
+      for (int x = 0; x < cols; ++x) bottom += newest[(rows - 1) * cols + x];
+      bottom /= cols;
       SCOPED_TRACE(std::string(bar ? "bar" : "crop") + (for_evaluation ? ", evaluation" : ", training"));
       if (bar)
         EXPECT_LT(bottom, 30);
