@@ -149,6 +149,26 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
   });
 }
 
+namespace {
+
+// The members' actions in one dimension, combined; reorders column. An even count's median is the
+// mean of the middle two.
+float combine(std::vector<float>& column, EnsembleRule rule) {
+  const std::size_t n = column.size();
+  if (rule == EnsembleRule::kMean) {
+    float sum = 0.0f;
+    for (float v : column) sum += v / static_cast<float>(n);
+    return sum;
+  }
+  const auto mid = column.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(column.begin(), mid, column.end());
+  if (n % 2 == 1) return *mid;
+  const float below = *std::max_element(column.begin(), mid);
+  return 0.5f * (below + *mid);
+}
+
+}  // namespace
+
 void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::string>& dirs) {
   if (cfgs.empty()) throw std::invalid_argument("an ensemble needs at least one run");
   const PpoConfig& a = cfgs.front();
@@ -162,14 +182,22 @@ void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::s
   }
 }
 
+EnsembleRule parse_ensemble_rule(const std::string& name) {
+  if (name == "mean") return EnsembleRule::kMean;
+  if (name == "median") return EnsembleRule::kMedian;
+  throw std::invalid_argument("ensemble rule '" + name + "' is unknown; use mean or median");
+}
+
 EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
-                             std::uint64_t seed_base, const std::string& video, const std::string& trace) {
+                             std::uint64_t seed_base, const std::string& video, const std::string& trace,
+                             EnsembleRule rule) {
   if (members.empty()) throw std::invalid_argument("an ensemble needs at least one run");
   struct Scratch {
     std::vector<std::uint8_t> seen;
     std::vector<float> u, a;
   };
   std::vector<Scratch> scratch(members.size());
+  std::vector<float> column(members.size());  // one action dimension over the members
   return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
     if (spec.action_dim == 0)
       throw std::invalid_argument("ensemble: a discrete policy's actions cannot be averaged; use continuous runs");
@@ -179,11 +207,13 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
       scratch[m].a.resize(spec.action_dim);
     }
     return [&, dim = spec.action_dim](const std::uint8_t* obs, float* action) {
-      std::fill(action, action + dim, 0.0f);
       for (std::size_t m = 0; m < members.size(); ++m) {
         Scratch& s = scratch[m];
         env_action(*members[m]->model, members[m]->norm.get(), obs, s.seen, s.u, nullptr, s.a.data());
-        for (int j = 0; j < dim; ++j) action[j] += s.a[j] / static_cast<float>(members.size());
+      }
+      for (int j = 0; j < dim; ++j) {
+        for (std::size_t m = 0; m < members.size(); ++m) column[m] = scratch[m].a[j];
+        action[j] = combine(column, rule);
       }
     };
   });

@@ -41,11 +41,17 @@ Policy make_policy(const PpoConfig& cfg);
 void read_policy(std::istream& in, const std::string& path, Policy& p);
 
 // Several runs of one continuous task driving as one deterministic policy: for each observation
-// every member's deterministic env action (after its clip or squash), averaged. Runs of one recipe
-// lose different tracks, so where one member runs wide the others outvote it. cfg is the first
-// member's config (its env is the one driven); check_ensemble says whether the members fit it.
+// every member's deterministic env action (after its clip or squash), combined per action
+// dimension. Runs of one recipe lose different tracks, so where one member runs wide the others
+// outvote it. The mean moves with every member; the median follows the middle one, so where the
+// members split between two lines at a bend it takes the majority's rather than one between them.
+// cfg is the first member's config (its env is the one driven); check_ensemble says whether the
+// members fit it.
+enum class EnsembleRule { kMean, kMedian };
+EnsembleRule parse_ensemble_rule(const std::string& name);  // "mean" or "median"; throws naming the choices
 EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
-                             std::uint64_t seed_base, const std::string& video = "", const std::string& trace = "");
+                             std::uint64_t seed_base, const std::string& video = "", const std::string& trace = "",
+                             EnsembleRule rule = EnsembleRule::kMean);
 // Throws naming the run and the key when the runs differ in the env or the observation it gives.
 void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::string>& dirs);
 

@@ -2,7 +2,7 @@
 //   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
 //            [--trace first.csv] [--worst-trace worst.csv]
 //            [--out eval.json] [--threads N] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
-//            [--ensemble DIR2 DIR3 ...]
+//            [--ensemble DIR2 DIR3 ... [--ensemble-rule mean|median]]
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
   app.add_option("--ensemble", ensemble,
                  "further run directories of the same task: drive with the average of their and --checkpoint's "
                  "deterministic actions");
+  std::string ensemble_rule = "mean";
+  app.add_option("--ensemble-rule", ensemble_rule,
+                 "how the members' actions combine, per action dimension: mean (default) or median")
+      ->check(CLI::IsMember({"mean", "median"}));
   int threads = 1;
   app.add_option("--threads", threads,
                  "compute threads (one env at batch 1 gains little from more; several evaluations side by side "
@@ -91,12 +95,13 @@ int main(int argc, char** argv) {
     for (const Policy& p : others) members.push_back(&p);
     const auto run = [&](int n, std::uint64_t first, const std::string& v, const std::string& t) {
       if (others.empty()) return evaluate(*policy.model, cfg, n, first, v, stochastic, sample_seed, policy.norm.get(), t);
-      return evaluate_ensemble(members, cfg, n, first, v, t);
+      return evaluate_ensemble(members, cfg, n, first, v, t, parse_ensemble_rule(ensemble_rule));
     };
     const EvalResult r = run(episodes, seed, video, trace);
     const std::string label =
         others.empty() ? policy_label(cfg, stochastic)
-                       : "deterministic, ensemble of " + std::to_string(members.size()) + " runs";
+                       : "deterministic, ensemble of " + std::to_string(members.size()) + " runs" +
+                             (ensemble_rule == "mean" ? "" : " (" + ensemble_rule + ")");
     std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, label);
     if (!others.empty()) {  // which runs drove, beside "checkpoint" (the first)
       auto j = nlohmann::ordered_json::parse(text);

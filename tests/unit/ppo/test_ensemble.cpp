@@ -1,6 +1,7 @@
-// An ensemble of policies drives with the average of its members' deterministic env actions.
+// An ensemble of policies drives with the average (or the median) of its members' deterministic env actions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -51,6 +52,38 @@ TEST(Ensemble, ItsActionIsTheMeanOfTheMembersActions) {
   EXPECT_NEAR(first_action(dir / "pq.csv"), (a + b) / 2, 1e-6);
   EXPECT_NE(both.returns, evaluate(*p.model, c, 1, 7).returns);
   fs::remove_all(dir);
+}
+
+TEST(Ensemble, TheMedianRuleTakesTheMiddleMembersAction) {
+  const PpoConfig c = defaults_for("pendulum");
+  const Policy p = pendulum_policy(1), q = pendulum_policy(2), r = pendulum_policy(3);
+  const fs::path dir = fs::temp_directory_path() / "kerb_ensemble_median_test";
+  fs::create_directories(dir);
+  double first[3];
+  const Policy* members[3] = {&p, &q, &r};
+  for (int m = 0; m < 3; ++m) {
+    const std::string csv = (dir / ("m" + std::to_string(m) + ".csv")).string();
+    evaluate(*members[m]->model, c, 1, 7, "", false, 0, nullptr, csv);
+    first[m] = first_action(csv);
+  }
+  evaluate_ensemble({&p, &q, &r}, c, 1, 7, "", (dir / "median.csv").string(), EnsembleRule::kMedian);
+  evaluate_ensemble({&p, &q, &r}, c, 1, 7, "", (dir / "mean.csv").string(), EnsembleRule::kMean);
+  std::sort(first, first + 3);
+  ASSERT_LT(first[0], first[1]);
+  ASSERT_LT(first[1], first[2]);
+  EXPECT_NEAR(first_action(dir / "median.csv"), first[1], 1e-6);
+  EXPECT_NEAR(first_action(dir / "mean.csv"), (first[0] + first[1] + first[2]) / 3, 1e-6);
+  // Two members: the median of an even count is the mean of the middle two, here the mean.
+  EXPECT_EQ(evaluate_ensemble({&p, &q}, c, 2, 7, "", "", EnsembleRule::kMedian).returns,
+            evaluate_ensemble({&p, &q}, c, 2, 7).returns);
+  fs::remove_all(dir);
+  EXPECT_EQ(parse_ensemble_rule("median"), EnsembleRule::kMedian);
+  try {
+    parse_ensemble_rule("mode");
+    FAIL() << "an unknown rule was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("use mean or median"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Ensemble, MembersMustShareTheEnvAndItsObservation) {
