@@ -45,6 +45,7 @@ void read_policy(std::istream& in, const std::string& path, Policy& p);
 // dimension. Runs of one recipe lose different tracks, so where one member runs wide the others
 // outvote it. The mean moves with every member; the median follows the middle one, so where the
 // members split between two lines at a bend it takes the majority's rather than one between them.
+// On CarRacing the mean drives better (results/carracing_tanh_ensemble/: the median loses at every size).
 // cfg is the first member's config (its env is the one driven); check_ensemble says whether the
 // members fit it.
 enum class EnsembleRule { kMean, kMedian };

@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
                  "deterministic actions");
   std::string ensemble_rule = "mean";
   app.add_option("--ensemble-rule", ensemble_rule,
-                 "how the members' actions combine, per action dimension: mean (default) or median")
+                 "how the members' actions combine, per action dimension: mean (default; on CarRacing the better) or median")
       ->check(CLI::IsMember({"mean", "median"}));
   int threads = 1;
   app.add_option("--threads", threads,
