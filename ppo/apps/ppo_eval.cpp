@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    const EnsembleRule rule = parse_ensemble_rule(ensemble_rule);
     PpoConfig cfg = load_run_config(dir);
     if (!beta_action.empty()) cfg.beta_action = beta_action;
     const Policy policy = load_policy(dir, cfg);
@@ -95,13 +96,13 @@ int main(int argc, char** argv) {
     for (const Policy& p : others) members.push_back(&p);
     const auto run = [&](int n, std::uint64_t first, const std::string& v, const std::string& t) {
       if (others.empty()) return evaluate(*policy.model, cfg, n, first, v, stochastic, sample_seed, policy.norm.get(), t);
-      return evaluate_ensemble(members, cfg, n, first, v, t, parse_ensemble_rule(ensemble_rule));
+      return evaluate_ensemble(members, cfg, n, first, v, t, rule);
     };
     const EvalResult r = run(episodes, seed, video, trace);
     const std::string label =
         others.empty() ? policy_label(cfg, stochastic)
                        : "deterministic, ensemble of " + std::to_string(members.size()) + " runs" +
-                             (ensemble_rule == "mean" ? "" : " (" + ensemble_rule + ")");
+                             (rule == EnsembleRule::kMean ? "" : " (" + ensemble_rule + ")");
     std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, label);
     if (!others.empty()) {  // which runs drove, beside "checkpoint" (the first)
       auto j = nlohmann::ordered_json::parse(text);

@@ -28,6 +28,12 @@ double first_action(const fs::path& csv) {
   const auto a = row.find(',') + 1;
   return std::stod(row.substr(a, row.find(',', a) - a));
 }
+
+// The first action of one policy driving alone on reset seed 7, read from the trace it writes.
+double first_action_alone(const Policy& p, const PpoConfig& c, const fs::path& csv) {
+  evaluate(*p.model, c, 1, 7, "", false, 0, nullptr, csv.string());
+  return first_action(csv);
+}
 }  // namespace
 
 TEST(Ensemble, OneMemberOrTwoOfTheSameDriveAsThatPolicy) {
@@ -43,11 +49,9 @@ TEST(Ensemble, ItsActionIsTheMeanOfTheMembersActions) {
   const Policy p = pendulum_policy(1), q = pendulum_policy(2);
   const fs::path dir = fs::temp_directory_path() / "kerb_ensemble_test";
   fs::create_directories(dir);
-  evaluate(*p.model, c, 1, 7, "", false, 0, nullptr, (dir / "p.csv").string());
-  evaluate(*q.model, c, 1, 7, "", false, 0, nullptr, (dir / "q.csv").string());
-  const EvalResult both = evaluate_ensemble({&p, &q}, c, 1, 7, "", (dir / "pq.csv").string());
   // The first observation is the same for all three (one reset seed); after it they part.
-  const double a = first_action(dir / "p.csv"), b = first_action(dir / "q.csv");
+  const double a = first_action_alone(p, c, dir / "p.csv"), b = first_action_alone(q, c, dir / "q.csv");
+  const EvalResult both = evaluate_ensemble({&p, &q}, c, 1, 7, "", (dir / "pq.csv").string());
   ASSERT_NE(a, b);
   EXPECT_NEAR(first_action(dir / "pq.csv"), (a + b) / 2, 1e-6);
   EXPECT_NE(both.returns, evaluate(*p.model, c, 1, 7).returns);
@@ -59,13 +63,8 @@ TEST(Ensemble, TheMedianRuleTakesTheMiddleMembersAction) {
   const Policy p = pendulum_policy(1), q = pendulum_policy(2), r = pendulum_policy(3);
   const fs::path dir = fs::temp_directory_path() / "kerb_ensemble_median_test";
   fs::create_directories(dir);
-  double first[3];
-  const Policy* members[3] = {&p, &q, &r};
-  for (int m = 0; m < 3; ++m) {
-    const std::string csv = (dir / ("m" + std::to_string(m) + ".csv")).string();
-    evaluate(*members[m]->model, c, 1, 7, "", false, 0, nullptr, csv);
-    first[m] = first_action(csv);
-  }
+  double first[3] = {first_action_alone(p, c, dir / "p.csv"), first_action_alone(q, c, dir / "q.csv"),
+                     first_action_alone(r, c, dir / "r.csv")};
   evaluate_ensemble({&p, &q, &r}, c, 1, 7, "", (dir / "median.csv").string(), EnsembleRule::kMedian);
   evaluate_ensemble({&p, &q, &r}, c, 1, 7, "", (dir / "mean.csv").string(), EnsembleRule::kMean);
   std::sort(first, first + 3);
