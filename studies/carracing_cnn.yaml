@@ -10,6 +10,14 @@
 # (a run of 2.4x the cost must pass the bar on its own to be a recipe in two hours), under 866.4
 # (one standard error of a two-run mean above 843.8) drop it, and between the two take two more
 # seeds and apply carracing_bar's four-run rule (keep >= 875.7, else drop).
+# Scored: 877.5 +- 57.2 and 792.0 +- 162.5 (two-run mean 834.7): dropped as a single-run recipe. The
+# two driving as one (ppo-eval --ensemble, their deterministic actions averaged) scored 892.3 +- 38.8
+# on the same held-out tracks, where two tanh runs of the half-width network as one scored 867-882.
+# That figure was read after the fact, so it is a question, not a result: seeds 3-6 make two fresh
+# pairs (3 + 4, 5 + 6; a pair takes ~60 min of the two cores, so two pairs fit the two hours),
+# decided before they are scored: a pair passes if, driving as one, it scores >= 880 with
+# std <= 60 on the 100 held-out tracks (2e9..); the tracks 3e9.. and the validation tracks are
+# reported beside it.
 # Run: study run carracing_cnn (two runs side by side on one core each), then score each run's
 # model.bin on the 100 held-out tracks and the 100 validation tracks with ppo-eval --episodes 100.
 name: carracing_cnn
@@ -24,7 +32,7 @@ base:
   continuous: true
 configs:
   - {name: cnn1, distribution: tanh_gaussian, cnn_width: 1, hidden: 512}
-seeds: 2
+seeds: 6
 budget: 2000000
 eval: {every: 100000, episodes: 10}
 workers: 2
