@@ -153,7 +153,8 @@ TEST(StudySpec, ShippedStudiesParseAndBareNamesResolve) {
 }
 
 // What the main job runs is what the studies measured: `ppo-train --continuous` on its defaults is
-// carracing_laps' gamma_0.995_logstd_2 config, `--config carracing_4m` is carracing_recipe's, and the
+// carracing_laps' gamma_0.995_logstd_2 config, `--config carracing_4m` is carracing_recipe's,
+// `--config carracing_cnn` is carracing_cnn's (the two-run recipe's members), and the
 // studies made before the defaults changed still resolve to the old defaults' gaussian.
 TEST(StudySpec, TheMainJobsRecipesAreTheConfigsTheStudiesMeasured) {
   using kerb::ppo::PpoConfig;
@@ -177,6 +178,12 @@ TEST(StudySpec, TheMainJobsRecipesAreTheConfigsTheStudiesMeasured) {
   const auto [recipe, study] = as_run(four, "carracing_recipe", "gamma_0.995_logstd_2_4m", 3);
   EXPECT_EQ(recipe, study);
   EXPECT_EQ(four.total_steps, 4'000'000);
+
+  PpoConfig cnn = main_job;
+  kerb::ppo::apply_yaml_file(cnn, kerb::ppo::recipe_path("carracing_cnn"));
+  const auto [cnn_recipe, cnn_study] = as_run(cnn, "carracing_cnn", "cnn1", 3);
+  EXPECT_EQ(cnn_recipe, cnn_study);
+  EXPECT_EQ(cnn.cnn_width, 1.0);
 
   PpoConfig old = main_job;
   old.gamma = 0.99;
