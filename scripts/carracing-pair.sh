@@ -43,7 +43,7 @@ for s in "${seeds[@]}"; do
 done
 # Each run's last progress line once a minute (steps, steps/s, recent return, last evaluation, ETA).
 while [ -n "$(jobs -rp)" ]; do
-  sleep 60
+  sleep ${PAIR_POLL_S:-60}
   for s in "${seeds[@]}"; do
     line=$(grep '^step' "$out/seed$s/log.txt" | tail -1 || true)
     [ -n "$line" ] && echo "seed $s: $line"
