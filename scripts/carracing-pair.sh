@@ -6,7 +6,8 @@
 #   pair_eval100.json       the pair on the held-out tracks 2e9 .. 2e9+99
 #   pair_worst.gif          its worst episode
 # Interrupted (Ctrl-C: each run checkpoints and exits), the same command continues both runs from
-# their checkpoints; a finished run is not trained again. PPO_TRAIN and PPO_EVAL may be set.
+# their checkpoints; a finished run is not trained again. PPO_TRAIN and PPO_EVAL may be set, and
+# PAIR_POLL_S, the seconds between progress lines (60).
 #   scripts/carracing-pair.sh OUT_DIR [SEED_A=1] [SEED_B=2]
 set -euo pipefail
 usage="usage: scripts/carracing-pair.sh OUT_DIR [SEED_A] [SEED_B]"
