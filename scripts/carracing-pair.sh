@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # CarRacing's two-run recipe: two seeds of `ppo-train --config carracing_cnn` trained side by side,
-# one thread each (~60 min on a 2-core machine), then driven as one (ppo-eval --ensemble: their
+# one thread each (63-65 min on a 2-core AMD EPYC VM), then driven as one (ppo-eval --ensemble: their
 # deterministic actions averaged) on the 100 held-out tracks. Writes, under OUT_DIR:
 #   seed<A>/, seed<B>/      the two ppo-train runs (their log.txt holds the progress lines)
 #   pair_eval100.json       the pair on the held-out tracks 2e9 .. 2e9+99
