@@ -114,7 +114,7 @@ std::string to_yaml(const PpoConfig& cfg);
 // job) gamma 0.995 and the Gaussian's log std annealed to -2 instead of learned.
 PpoConfig defaults_for(const std::string& env, bool continuous = true);
 
-// Named recipes: YAML files in ppo/recipes/ (cleanrl, dohare, carracing_4m, carracing_cnn), found as env/core/data_dir.h says.
+// Named recipes: YAML files in ppo/recipes/, found as env/core/data_dir.h says; the list is the one place they are named.
 std::vector<std::string> recipe_names();
 // The file of a recipe; throws naming the known recipes for an unknown one.
 std::string recipe_path(const std::string& name);

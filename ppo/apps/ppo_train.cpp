@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
   app.add_flag("--continuous", continuous, "CarRacing with continuous actions (the default)");
   app.add_flag("--discrete", discrete, "CarRacing with the 5 discrete actions");
   app.add_option("--env", env_name, "carracing (default), pendulum, hopper, walker2d, halfcheetah or ant");
-  app.add_option("--config", config_file, "YAML run config, or a recipe's name: cleanrl, dohare, carracing_4m, carracing_cnn");
+  app.add_option("--config", config_file,
+                 "YAML run config, or a recipe's name: " + fmt::format("{}", fmt::join(kerb::ppo::recipe_names(), ", ")));
   app.add_option("--set", sets, "override one key: --set lr=1e-4 (repeatable)");
   app.add_flag("--print-config", print_config, "print the resolved config and exit");
   app.add_option("--seed", seed, "run seed");
