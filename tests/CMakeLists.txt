@@ -114,6 +114,11 @@ gtest_discover_tests(kerb_slurm_tests PROPERTIES LABELS slurm RUN_SERIAL TRUE DI
 add_test(NAME scripts.compact_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_compact_study.sh
   ${PROJECT_SOURCE_DIR}/scripts/compact-study.sh)
 set_tests_properties(scripts.compact_study PROPERTIES LABELS unit)
+# scripts/carracing-ensemble.sh's orchestration (start, resume, skip, stop on failure, score every
+# member), with stand-ins for ppo-train and ppo-eval.
+add_test(NAME scripts.carracing_ensemble COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_carracing_ensemble.sh
+  ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(scripts.carracing_ensemble PROPERTIES LABELS unit)
 
 # cmake --install into a temporary prefix, then tests/consumer built with find_package(Kerb).
 add_test(NAME install.consumer COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-install.sh ${CMAKE_BINARY_DIR})
