@@ -8,7 +8,8 @@
 # - With the runs of carracing_cnn_triple (seeds 7-9) and the pair's seeds 3 and 4, seven runs have
 #   weights. Each run is scored alone on the validation tracks and the held-out tracks, to measure
 #   how well a run's validation score picks the runs to pair: the two best of every three
-#   consecutive-seed runs by validation (7-9, and 9-11), as one, are scored on the held-out tracks.
+#   consecutive-seed runs by validation (7-9, and 9-11), as one, are scored on the held-out tracks
+#   (7-9's pick, 9 + 7, was scored before this file was written: 878.5 +- 68.0; 9-11's is fresh).
 # Run: study run carracing_cnn_pool, then score as carracing_cnn_triple's README shows.
 name: carracing_cnn_pool
 out: results/carracing_cnn_pool
