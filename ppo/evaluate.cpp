@@ -167,6 +167,24 @@ float combine(std::vector<float>& column, EnsembleRule rule) {
   return 0.5f * (below + *mid);
 }
 
+// The member whose action (scratch[m].a, dim floats) is nearest the members' mean action, in
+// squared distance; the first on a tie. mean is scratch space, resized to dim.
+template <class Scratch>
+std::size_t nearest_to_mean(const std::vector<Scratch>& scratch, int dim, std::vector<float>& mean) {
+  mean.assign(static_cast<std::size_t>(dim), 0.0f);
+  const float n = static_cast<float>(scratch.size());
+  for (const Scratch& s : scratch)
+    for (int j = 0; j < dim; ++j) mean[j] += s.a[j] / n;
+  std::size_t best = 0;
+  float best_d = 0.0f;
+  for (std::size_t m = 0; m < scratch.size(); ++m) {
+    float d = 0.0f;
+    for (int j = 0; j < dim; ++j) d += (scratch[m].a[j] - mean[j]) * (scratch[m].a[j] - mean[j]);
+    if (m == 0 || d < best_d) best = m, best_d = d;
+  }
+  return best;
+}
+
 }  // namespace
 
 void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::string>& dirs) {
@@ -185,7 +203,8 @@ void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::s
 EnsembleRule parse_ensemble_rule(const std::string& name) {
   if (name == "mean") return EnsembleRule::kMean;
   if (name == "median") return EnsembleRule::kMedian;
-  throw std::invalid_argument("ensemble rule '" + name + "' is unknown; use mean or median");
+  if (name == "nearest") return EnsembleRule::kNearest;
+  throw std::invalid_argument("ensemble rule '" + name + "' is unknown; use mean, median or nearest");
 }
 
 EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
@@ -198,6 +217,7 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
   };
   std::vector<Scratch> scratch(members.size());
   std::vector<float> column(members.size());  // one action dimension over the members
+  std::vector<float> mean;                    // the members' mean action, for the nearest rule
   return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
     if (spec.action_dim == 0)
       throw std::invalid_argument("ensemble: a discrete policy's actions cannot be averaged; use continuous runs");
@@ -210,6 +230,11 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
       for (std::size_t m = 0; m < members.size(); ++m) {
         Scratch& s = scratch[m];
         env_action(*members[m]->model, members[m]->norm.get(), obs, s.seen, s.u, nullptr, s.a.data());
+      }
+      if (rule == EnsembleRule::kNearest) {
+        const float* a = scratch[nearest_to_mean(scratch, dim, mean)].a.data();
+        std::copy(a, a + dim, action);
+        return;
       }
       for (int j = 0; j < dim; ++j) {
         for (std::size_t m = 0; m < members.size(); ++m) column[m] = scratch[m].a[j];

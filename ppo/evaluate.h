@@ -46,10 +46,12 @@ void read_policy(std::istream& in, const std::string& path, Policy& p);
 // outvote it. The mean moves with every member; the median follows the middle one, so where the
 // members split between two lines at a bend it takes the majority's rather than one between them.
 // On CarRacing the mean drives better (results/carracing_tanh_ensemble/: the median loses at every size).
+// The nearest rule takes one member's whole action, the one nearest the members' mean (the first
+// on a tie, so two members drive as the first): it never mixes two members' ways through a bend.
 // cfg is the first member's config (its env is the one driven); check_ensemble says whether the
 // members fit it.
-enum class EnsembleRule { kMean, kMedian };
-EnsembleRule parse_ensemble_rule(const std::string& name);  // "mean" or "median"; throws naming the choices
+enum class EnsembleRule { kMean, kMedian, kNearest };
+EnsembleRule parse_ensemble_rule(const std::string& name);  // "mean", "median" or "nearest"; throws naming the choices
 EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
                              std::uint64_t seed_base, const std::string& video = "", const std::string& trace = "",
                              EnsembleRule rule = EnsembleRule::kMean);

@@ -2,7 +2,7 @@
 //   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
 //            [--trace first.csv] [--worst-trace worst.csv]
 //            [--out eval.json] [--threads N] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
-//            [--ensemble DIR2 DIR3 ... [--ensemble-rule mean|median]]
+//            [--ensemble DIR2 DIR3 ... [--ensemble-rule mean|median|nearest]]
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -56,8 +56,9 @@ int main(int argc, char** argv) {
                  "deterministic actions");
   std::string ensemble_rule = "mean";
   app.add_option("--ensemble-rule", ensemble_rule,
-                 "how the members' actions combine, per action dimension: mean (default; on CarRacing the better) or median")
-      ->check(CLI::IsMember({"mean", "median"}));
+                 "how the members' actions combine: per action dimension, mean (default; on CarRacing the better) or "
+                 "median; or nearest, the one member's action nearest their mean")
+      ->check(CLI::IsMember({"mean", "median", "nearest"}));
   int threads = 1;
   app.add_option("--threads", threads,
                  "compute threads (one env at batch 1 gains little from more; several evaluations side by side "

@@ -1,7 +1,9 @@
-// An ensemble of policies drives with the average (or the median) of its members' deterministic env actions.
+// An ensemble of policies drives with the average (or the median, or the nearest to the average) of its
+// members' deterministic env actions.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -81,8 +83,29 @@ TEST(Ensemble, TheMedianRuleTakesTheMiddleMembersAction) {
     parse_ensemble_rule("mode");
     FAIL() << "an unknown rule was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("use mean or median"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("use mean, median or nearest"), std::string::npos) << e.what();
   }
+}
+
+TEST(Ensemble, TheNearestRuleTakesTheActionNearestTheMembersMean) {
+  const PpoConfig c = defaults_for("pendulum");
+  const Policy p = pendulum_policy(1), q = pendulum_policy(2), r = pendulum_policy(3);
+  const fs::path dir = fs::temp_directory_path() / "kerb_ensemble_nearest_test";
+  fs::create_directories(dir);
+  const double first[3] = {first_action_alone(p, c, dir / "p.csv"), first_action_alone(q, c, dir / "q.csv"),
+                           first_action_alone(r, c, dir / "r.csv")};
+  const double mean = (first[0] + first[1] + first[2]) / 3;
+  const double nearest = *std::min_element(first, first + 3, [&](double x, double y) {
+    return std::abs(x - mean) < std::abs(y - mean);
+  });
+  evaluate_ensemble({&p, &q, &r}, c, 1, 7, "", (dir / "nearest.csv").string(), EnsembleRule::kNearest);
+  ASSERT_GT(std::abs(nearest - mean), 1e-4);  // the rule is not the mean here
+  EXPECT_NEAR(first_action(dir / "nearest.csv"), nearest, 1e-6);
+  // Two members are equally near their mean: the first drives, as it would alone.
+  EXPECT_EQ(evaluate_ensemble({&q, &p}, c, 2, 7, "", "", EnsembleRule::kNearest).returns,
+            evaluate(*q.model, c, 2, 7).returns);
+  EXPECT_EQ(parse_ensemble_rule("nearest"), EnsembleRule::kNearest);
+  fs::remove_all(dir);
 }
 
 TEST(Ensemble, MembersMustShareTheEnvAndItsObservation) {
