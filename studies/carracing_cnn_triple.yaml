@@ -14,6 +14,10 @@
 #   Those share runs, so they are a spread, not ten trials.
 # - Three runs as one becomes the recipe if the fresh triple passes and at least eight of the ten
 #   triples pass; the 3e9.. and the validation tracks (1e9..) are reported beside it.
+# Scored: the triple 7 + 8 + 9 870.9 +- 98.7 (one track at 229.2): fails; below its best member
+# (seed 9 alone 881.3 +- 49.9), since seeds 7 and 8 are weak runs (834.2, 855.3). The pair 7 + 8
+# 862.1 +- 90.7: fails. Six of the ten triples pass, two of the ten pairs: three as one is not the
+# recipe. The runs took 87.4-89.3 min, three at once on the two cores.
 # Run: study run carracing_cnn_triple (three runs at once, one thread each), then score with
 # ppo-eval --checkpoint A/model.bin --ensemble B/model.bin --ensemble C/model.bin --episodes 100.
 name: carracing_cnn_triple
