@@ -171,6 +171,7 @@ float combine(std::vector<float>& column, EnsembleRule rule) {
 // squared distance; the first on a tie. mean is scratch space, resized to dim.
 template <class Scratch>
 std::size_t nearest_to_mean(const std::vector<Scratch>& scratch, int dim, std::vector<float>& mean) {
+  if (scratch.size() <= 2) return 0;  // two are equally near their mean, but for rounding
   mean.assign(static_cast<std::size_t>(dim), 0.0f);
   const float n = static_cast<float>(scratch.size());
   for (const Scratch& s : scratch)

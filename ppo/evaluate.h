@@ -47,7 +47,8 @@ void read_policy(std::istream& in, const std::string& path, Policy& p);
 // members split between two lines at a bend it takes the majority's rather than one between them.
 // On CarRacing the mean drives better (results/carracing_tanh_ensemble/: the median loses at every size).
 // The nearest rule takes one member's whole action, the one nearest the members' mean (the first
-// on a tie, so two members drive as the first): it never mixes two members' ways through a bend.
+// on a tie, so two members drive as the first): it never mixes two members' ways through a bend,
+// and on CarRacing it drives no better than the mean (results/carracing_cnn_triple/).
 // cfg is the first member's config (its env is the one driven); check_ensemble says whether the
 // members fit it.
 enum class EnsembleRule { kMean, kMedian, kNearest };
