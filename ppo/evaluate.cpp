@@ -167,20 +167,16 @@ float combine(std::vector<float>& column, EnsembleRule rule) {
   return 0.5f * (below + *mid);
 }
 
-// The member whose action (scratch[m].a, dim floats) is nearest the members' mean action, in
-// squared distance; the first on a tie. mean is scratch space, resized to dim.
+// The member whose action (scratch[m].a, dim floats) is nearest target, in squared distance; the
+// first on a tie. Two members are equally near their mean but for rounding: the first.
 template <class Scratch>
-std::size_t nearest_to_mean(const std::vector<Scratch>& scratch, int dim, std::vector<float>& mean) {
-  if (scratch.size() <= 2) return 0;  // two are equally near their mean, but for rounding
-  mean.assign(static_cast<std::size_t>(dim), 0.0f);
-  const float n = static_cast<float>(scratch.size());
-  for (const Scratch& s : scratch)
-    for (int j = 0; j < dim; ++j) mean[j] += s.a[j] / n;
+std::size_t nearest_member(const std::vector<Scratch>& scratch, int dim, const float* target) {
+  if (scratch.size() <= 2) return 0;
   std::size_t best = 0;
   float best_d = 0.0f;
   for (std::size_t m = 0; m < scratch.size(); ++m) {
     float d = 0.0f;
-    for (int j = 0; j < dim; ++j) d += (scratch[m].a[j] - mean[j]) * (scratch[m].a[j] - mean[j]);
+    for (int j = 0; j < dim; ++j) d += (scratch[m].a[j] - target[j]) * (scratch[m].a[j] - target[j]);
     if (m == 0 || d < best_d) best = m, best_d = d;
   }
   return best;
@@ -218,7 +214,6 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
   };
   std::vector<Scratch> scratch(members.size());
   std::vector<float> column(members.size());  // one action dimension over the members
-  std::vector<float> mean;                    // the members' mean action, for the nearest rule
   return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
     if (spec.action_dim == 0)
       throw std::invalid_argument("ensemble: a discrete policy's actions cannot be averaged; use continuous runs");
@@ -232,14 +227,15 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
         Scratch& s = scratch[m];
         env_action(*members[m]->model, members[m]->norm.get(), obs, s.seen, s.u, nullptr, s.a.data());
       }
-      if (rule == EnsembleRule::kNearest) {
-        const float* a = scratch[nearest_to_mean(scratch, dim, mean)].a.data();
-        std::copy(a, a + dim, action);
-        return;
-      }
+      // The nearest rule starts from the mean, then drives with the member nearest it.
+      const EnsembleRule per_dimension = rule == EnsembleRule::kNearest ? EnsembleRule::kMean : rule;
       for (int j = 0; j < dim; ++j) {
         for (std::size_t m = 0; m < members.size(); ++m) column[m] = scratch[m].a[j];
-        action[j] = combine(column, rule);
+        action[j] = combine(column, per_dimension);
+      }
+      if (rule == EnsembleRule::kNearest) {
+        const float* a = scratch[nearest_member(scratch, dim, action)].a.data();
+        std::copy(a, a + dim, action);
       }
     };
   });
