@@ -13,7 +13,7 @@ target_link_libraries(nn-bench PRIVATE kerb_nn kerb_optim kerb_flags CLI11::CLI1
 
 # kerb_ppo: the actor-critic, PPO's loss and GAE, the trainer and evaluation.
 add_library(kerb_ppo config.cpp policy.cpp actor_critic.cpp obs_normalizer.cpp gae.cpp loss.cpp evaluate.cpp
-  rollout.cpp update.cpp faults.cpp run_log.cpp checkpoint.cpp trainer.cpp plasticity.cpp)
+  rollout.cpp update.cpp faults.cpp run_log.cpp checkpoint.cpp trainer.cpp plasticity.cpp value_scale.cpp)
 target_include_directories(kerb_ppo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/kerb>)
 target_link_libraries(kerb_ppo PUBLIC kerb_nn kerb_optim kerb_env kerb_util Boost::headers PRIVATE kerb_flags yaml-cpp fmt::fmt)

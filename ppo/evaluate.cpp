@@ -15,6 +15,7 @@
 #include "env/mujoco/locomotion_env.h"
 #include "env/mujoco/offscreen.h"
 #include "env/pendulum/pendulum.h"
+#include "ppo/value_scale.h"
 
 namespace kerb::ppo {
 
@@ -79,9 +80,10 @@ Policy load_policy(const std::string& dir, const PpoConfig& cfg) {
 namespace {
 
 // Episodes of the evaluation env driven by the act make_act returns for its spec, with the first
-// episode on video and traced as evaluate() promises.
+// episode on video and traced as evaluate() promises; hooks' on_start and on_result see every episode.
 EvalResult play(const PpoConfig& cfg, int episodes, std::uint64_t seed_base, const std::string& video,
-                const std::string& trace, const std::function<env::ActFn(const env::EnvSpec&)>& make_act) {
+                const std::string& trace, const std::function<env::ActFn(const env::EnvSpec&)>& make_act,
+                const env::EpisodeObserver& hooks = {}) {
   auto e = make_env(cfg, true);
   const env::EnvSpec& spec = e->spec();
   const env::ActFn act = make_act(spec);
@@ -113,6 +115,14 @@ EvalResult play(const PpoConfig& cfg, int episodes, std::uint64_t seed_base, con
       rec.reset();
     };
   }
+  if (hooks.on_start) {
+    auto video_start = observer.on_start;
+    observer.on_start = [video_start, &hooks](int ep) {
+      if (video_start) video_start(ep);
+      hooks.on_start(ep);
+    };
+  }
+  observer.on_result = hooks.on_result;
   const auto steps = env::trace_episode(trace, spec, observer);
   return env::play_episodes(*e, episodes, seed_base, act, observer);
 }
@@ -137,16 +147,32 @@ void env_action(ActorCritic& model, const ObsNormalizer* norm, const std::uint8_
 
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
                     const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm,
-                    const std::string& trace) {
+                    const std::string& trace, double* value_scale) {
+  if (value_scale && stochastic)
+    throw std::invalid_argument("the value scale is fitted on the deterministic policy; drop --stochastic");
   SamplingRng rng(sample_seed);
   std::vector<std::uint8_t> seen;
   std::vector<float> u(model.head().action_width());
-  return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
-    seen.resize(norm ? spec.obs_bytes() : 0);
-    return [&](const std::uint8_t* obs, float* action) {
-      env_action(model, norm, obs, seen, u, stochastic ? &rng : nullptr, action);
+  ValueScaleFit fit(cfg.gamma);
+  double value = 0;  // of the observation last acted on
+  env::EpisodeObserver hooks;
+  if (value_scale)
+    hooks.on_result = [&](int, const float*, const env::EnvStep& r) {
+      fit.step(value, r.reward);
+      if (r.episode_done) fit.end_episode(r.terminated);
     };
-  });
+  const EvalResult scores = play(
+      cfg, episodes, seed_base, video, trace,
+      [&](const env::EnvSpec& spec) -> env::ActFn {
+        seen.resize(norm ? spec.obs_bytes() : 0);
+        return [&](const std::uint8_t* obs, float* action) {
+          env_action(model, norm, obs, seen, u, stochastic ? &rng : nullptr, action);
+          value = model.values()(0, 0);
+        };
+      },
+      hooks);
+  if (value_scale) *value_scale = fit.scale();
+  return scores;
 }
 
 namespace {
@@ -201,20 +227,46 @@ EnsembleRule parse_ensemble_rule(const std::string& name) {
   if (name == "mean") return EnsembleRule::kMean;
   if (name == "median") return EnsembleRule::kMedian;
   if (name == "nearest") return EnsembleRule::kNearest;
-  throw std::invalid_argument("ensemble rule '" + name + "' is unknown; use mean, median or nearest");
+  if (name == "value") return EnsembleRule::kValue;
+  throw std::invalid_argument("ensemble rule '" + name + "' is unknown; use mean, median, nearest or value");
 }
+
+namespace {
+
+void check_value_rule(const EnsembleChoice& choice, std::size_t members) {
+  if (choice.value_scales.size() != members)
+    throw std::invalid_argument("the value rule needs one value scale per member (" + std::to_string(members) +
+                                "), not " + std::to_string(choice.value_scales.size()) +
+                                "; fit each run's with ppo-eval --checkpoint DIR --fit-value-scale --seed 1000000000");
+  for (double v : choice.value_scales)
+    if (!(std::isfinite(v) && v > 0))
+      throw std::invalid_argument("a value scale must be a positive number, not " + std::to_string(v) +
+                                  "; fit it with ppo-eval --checkpoint DIR --fit-value-scale");
+  if (!(std::isfinite(choice.value_margin) && choice.value_margin >= 0))
+    throw std::invalid_argument("the value margin must be a number >= 0, not " + std::to_string(choice.value_margin));
+}
+
+}  // namespace
 
 EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
                              std::uint64_t seed_base, const std::string& video, const std::string& trace,
-                             EnsembleRule rule) {
+                             const EnsembleChoice& choice, EnsembleDrivers* drivers) {
   if (members.empty()) throw std::invalid_argument("an ensemble needs at least one run");
+  const EnsembleRule rule = choice.rule;
+  if (rule == EnsembleRule::kValue) check_value_rule(choice, members.size());
+  EnsembleDrivers tally;
+  tally.steps.assign(members.size(), 0);
+  std::size_t driver = 0;  // the value rule's driver; the driver of the step before, for the tally
+  bool episode_start = true;
+  env::EpisodeObserver hooks;
+  hooks.on_start = [&](int) { driver = 0, episode_start = true; };
   struct Scratch {
     std::vector<std::uint8_t> seen;
     std::vector<float> u, a;
   };
   std::vector<Scratch> scratch(members.size());
   std::vector<float> column(members.size());  // one action dimension over the members
-  return play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
+  const EvalResult scores = play(cfg, episodes, seed_base, video, trace, [&](const env::EnvSpec& spec) -> env::ActFn {
     if (spec.action_dim == 0)
       throw std::invalid_argument("ensemble: a discrete policy's actions cannot be averaged; use continuous runs");
     for (std::size_t m = 0; m < members.size(); ++m) {
@@ -228,17 +280,31 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
         env_action(*members[m]->model, members[m]->norm.get(), obs, s.seen, s.u, nullptr, s.a.data());
       }
       // The nearest rule starts from the mean, then drives with the member nearest it.
-      const EnsembleRule per_dimension = rule == EnsembleRule::kNearest ? EnsembleRule::kMean : rule;
+      const EnsembleRule per_dimension = rule == EnsembleRule::kMedian ? EnsembleRule::kMedian : EnsembleRule::kMean;
       for (int j = 0; j < dim; ++j) {
         for (std::size_t m = 0; m < members.size(); ++m) column[m] = scratch[m].a[j];
         action[j] = combine(column, per_dimension);
       }
-      if (rule == EnsembleRule::kNearest) {
-        const float* a = scratch[nearest_member(scratch, dim, action)].a.data();
-        std::copy(a, a + dim, action);
+      if (rule == EnsembleRule::kValue) {
+        const auto value = [&](std::size_t m) { return choice.value_scales[m] * members[m]->model->values()(0, 0); };
+        std::size_t best = 0;
+        for (std::size_t m = 1; m < members.size(); ++m)
+          if (value(m) > value(best)) best = m;
+        if (best != driver && value(best) > value(driver) + choice.value_margin) driver = best, ++tally.changes;
+        std::copy(scratch[driver].a.begin(), scratch[driver].a.end(), action);
+        ++tally.steps[driver];
+      } else if (rule == EnsembleRule::kNearest) {
+        const std::size_t m = nearest_member(scratch, dim, action);
+        if (m != driver && !episode_start) ++tally.changes;
+        driver = m;
+        std::copy(scratch[m].a.begin(), scratch[m].a.end(), action);
+        ++tally.steps[m];
       }
+      episode_start = false;
     };
-  });
+  }, hooks);
+  if (drivers) *drivers = tally;
+  return scores;
 }
 
 }  // namespace kerb::ppo

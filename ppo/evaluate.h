@@ -24,9 +24,11 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation);
 // Episodes on seeds seed_base, seed_base + 1, ...; video (.mp4/.gif) records the first episode,
 // trace writes its steps as CSV (env/core/episode_trace.h).
 // norm: the run's observation normaliser, applied frozen (nullptr: observations as the env gives them).
+// value_scale: when given, fitted on these episodes (ppo/value_scale.h): the true-reward units per
+// unit of the run's value, which the ensemble's value rule needs; deterministic policy only.
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
                     const std::string& video = "", bool stochastic = false, std::uint64_t sample_seed = 0,
-                    const ObsNormalizer* norm = nullptr, const std::string& trace = "");
+                    const ObsNormalizer* norm = nullptr, const std::string& trace = "", double* value_scale = nullptr);
 
 // A trained policy as a run directory holds it: model.bin's weights and, with norm_obs, the
 // normaliser saved after them. Throws naming the file and what is wrong.
@@ -49,13 +51,32 @@ void read_policy(std::istream& in, const std::string& path, Policy& p);
 // The nearest rule takes one member's whole action, the one nearest the members' mean (the first
 // on a tie, so two members drive as the first): it never mixes two members' ways through a bend,
 // and on CarRacing it drives no better than the mean (results/carracing_cnn_triple/).
+// The value rule lets one member drive at a time, the one whose critic rates the current
+// observation highest (each value times its run's scale, in the true reward's units): the first
+// member starts each episode, and another takes over only when its value beats the driver's by
+// more than value_margin. With exact values, driving each state with the member of highest value
+// does at least as well as the best member from every state; with a critic's estimates it is a bet,
+// and the margin keeps members from taking turns on noise.
 // cfg is the first member's config (its env is the one driven); check_ensemble says whether the
 // members fit it.
-enum class EnsembleRule { kMean, kMedian, kNearest };
-EnsembleRule parse_ensemble_rule(const std::string& name);  // "mean", "median" or "nearest"; throws naming the choices
+enum class EnsembleRule { kMean, kMedian, kNearest, kValue };
+// "mean", "median", "nearest" or "value"; throws naming the choices
+EnsembleRule parse_ensemble_rule(const std::string& name);
+struct EnsembleChoice {
+  EnsembleRule rule = EnsembleRule::kMean;
+  std::vector<double> value_scales;  // the value rule's: one per member, in order, each > 0
+  double value_margin = 0;           // the value rule's, in the true reward's units, >= 0
+  EnsembleChoice(EnsembleRule r = EnsembleRule::kMean) : rule(r) {}  // NOLINT: a rule is a choice
+};
+// Which member drove (the nearest and value rules; the others blend every member): steps per
+// member, and how often the driver changed within an episode.
+struct EnsembleDrivers {
+  std::vector<long> steps;
+  long changes = 0;
+};
 EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const PpoConfig& cfg, int episodes,
                              std::uint64_t seed_base, const std::string& video = "", const std::string& trace = "",
-                             EnsembleRule rule = EnsembleRule::kMean);
+                             const EnsembleChoice& choice = {}, EnsembleDrivers* drivers = nullptr);
 // Throws naming the run and the key when the runs differ in the env or the observation it gives.
 void check_ensemble(const std::vector<PpoConfig>& cfgs, const std::vector<std::string>& dirs);
 

@@ -17,6 +17,12 @@
 # - The value rule replaces the mean as the recipe's rule if, over the three pairs and the triple,
 #   it passes more of them than the mean does and fails none that the mean passes; the 3e9.. and
 #   the validation tracks are reported beside it.
+# Fixed on the pair 3 + 4's validation tracks before any of seeds 12-14 was scored
+# (results/carracing_cnn_value/value_rule_tuning/): each run's scale from ppo-eval --fit-value-scale
+# on its validation tracks (seeds 3, 4: 137.6, 148.9), and margin 0, the best of 0, 5, 10, 20, 40
+# and 80 (849.4 +- 48.9; the mean rule 867.0 +- 93.1, seed 3 alone 875.4 +- 43.8). Seed 4's scaled
+# values exceed seed 3's nearly everywhere, so it drives 99.9% of the steps though it is the weaker
+# run alone (848.8 +- 49.8): the critics' levels differ by more than the states do.
 # Run: study run carracing_cnn_value (three runs at once, one thread each), then score with
 # ppo-eval --checkpoint A --ensemble B [C] --episodes 100 --threads 1 [--ensemble-rule value].
 name: carracing_cnn_value

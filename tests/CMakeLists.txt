@@ -49,6 +49,7 @@ add_executable(kerb_ppo_tests
   unit/ppo/test_config.cpp
   unit/ppo/test_training.cpp
   unit/ppo/test_ensemble.cpp
+  unit/ppo/test_value_scale.cpp
   unit/ppo/test_make_env.cpp
   unit/ppo/test_obs_normalizer.cpp
   unit/ppo/test_plasticity.cpp

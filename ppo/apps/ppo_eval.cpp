@@ -2,7 +2,9 @@
 //   ppo-eval --checkpoint DIR --episodes 100 [--seed BASE] [--video out.mp4] [--worst-video worst.gif]
 //            [--trace first.csv] [--worst-trace worst.csv]
 //            [--out eval.json] [--threads N] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
-//            [--ensemble DIR2 DIR3 ... [--ensemble-rule mean|median|nearest]]
+//            [--fit-value-scale]
+//            [--ensemble DIR2 DIR3 ... [--ensemble-rule mean|median|nearest|value
+//             [--value-scales S1 S2 ... [--value-margin M]]]]
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -57,8 +59,22 @@ int main(int argc, char** argv) {
   std::string ensemble_rule = "mean";
   app.add_option("--ensemble-rule", ensemble_rule,
                  "how the members' actions combine: per action dimension, mean (default; on CarRacing the better) or "
-                 "median; or nearest, the one member's action nearest their mean")
-      ->check(CLI::IsMember({"mean", "median", "nearest"}));
+                 "median; or nearest, the one member's action nearest their mean; or value, one member drives at a "
+                 "time, the one whose critic rates the observation highest (needs --value-scales)")
+      ->check(CLI::IsMember({"mean", "median", "nearest", "value"}));
+  bool fit_value_scale = false;
+  app.add_flag("--fit-value-scale", fit_value_scale,
+               "also fit the run's value scale on these episodes (true-reward units per unit of its critic's "
+               "value), as value_scale in the JSON; one run, deterministic policy");
+  std::vector<double> value_scales;
+  app.add_option("--value-scales", value_scales,
+                 "the value rule's scales, one per run in the order given (--checkpoint first), each from "
+                 "--fit-value-scale");
+  double value_margin = 0;
+  app.add_option("--value-margin", value_margin,
+                 "the value rule's margin in true-reward units: another run takes over only when its value beats "
+                 "the driver's by more")
+      ->check(CLI::NonNegativeNumber);
   int threads = 1;
   app.add_option("--threads", threads,
                  "compute threads (one env at batch 1 gains little from more; several evaluations side by side "
@@ -72,12 +88,23 @@ int main(int argc, char** argv) {
                  "or those\n";
     return 2;
   }
+  if (fit_value_scale && (stochastic || !ensemble.empty())) {
+    std::cerr << "ppo-eval: --fit-value-scale fits one run's critic on its deterministic policy; drop --stochastic "
+                 "and --ensemble\n";
+    return 2;
+  }
+  if (!value_scales.empty() && ensemble_rule != "value") {
+    std::cerr << "ppo-eval: --value-scales and --value-margin are the value rule's; add --ensemble-rule value\n";
+    return 2;
+  }
   if (stochastic && !ensemble.empty()) {
     std::cerr << "ppo-eval: --ensemble averages deterministic actions; drop --stochastic or --ensemble\n";
     return 2;
   }
   try {
-    const EnsembleRule rule = parse_ensemble_rule(ensemble_rule);
+    EnsembleChoice choice(parse_ensemble_rule(ensemble_rule));
+    choice.value_scales = value_scales;
+    choice.value_margin = value_margin;
     PpoConfig cfg = load_run_config(dir);
     if (!beta_action.empty()) cfg.beta_action = beta_action;
     const Policy policy = load_policy(dir, cfg);
@@ -95,24 +122,43 @@ int main(int argc, char** argv) {
     check_ensemble(cfgs, dirs);
     std::vector<const Policy*> members{&policy};
     for (const Policy& p : others) members.push_back(&p);
+    double value_scale = 0;
+    EnsembleDrivers drivers;
     const auto run = [&](int n, std::uint64_t first, const std::string& v, const std::string& t) {
-      if (others.empty()) return evaluate(*policy.model, cfg, n, first, v, stochastic, sample_seed, policy.norm.get(), t);
-      return evaluate_ensemble(members, cfg, n, first, v, t, rule);
+      if (others.empty())
+        return evaluate(*policy.model, cfg, n, first, v, stochastic, sample_seed, policy.norm.get(), t,
+                        fit_value_scale ? &value_scale : nullptr);
+      return evaluate_ensemble(members, cfg, n, first, v, t, choice, &drivers);
     };
     const EvalResult r = run(episodes, seed, video, trace);
+    const bool one_driver = choice.rule == EnsembleRule::kNearest || choice.rule == EnsembleRule::kValue;
     const std::string label =
         others.empty() ? policy_label(cfg, stochastic)
                        : "deterministic, ensemble of " + std::to_string(members.size()) + " runs" +
-                             (rule == EnsembleRule::kMean ? "" : " (" + ensemble_rule + ")");
+                             (choice.rule == EnsembleRule::kMean ? "" : " (" + ensemble_rule + ")");
     std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, label);
-    if (!others.empty()) {  // which runs drove, beside "checkpoint" (the first)
+    if (!others.empty() || fit_value_scale) {
       auto j = nlohmann::ordered_json::parse(text);
-      j["ensemble"] = dirs;
+      if (fit_value_scale) j["value_scale"] = value_scale;
+      if (!others.empty()) j["ensemble"] = dirs;  // which runs drove, beside "checkpoint" (the first)
+      if (choice.rule == EnsembleRule::kValue) {
+        j["value_scales"] = choice.value_scales;
+        j["value_margin"] = choice.value_margin;
+      }
+      if (!others.empty() && one_driver) j["drivers"] = {{"steps", drivers.steps}, {"changes", drivers.changes}};
       text = j.dump(2) + "\n";
     }
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << "ppo-eval: " << kerb::env::scores_summary(r, cfg.env == "carracing") << "\n";
+    if (fit_value_scale) std::cerr << "ppo-eval: value scale " << value_scale << " true-reward units per unit of value\n";
+    if (!others.empty() && one_driver) {
+      long total = 0;
+      for (long n : drivers.steps) total += n;
+      std::cerr << "ppo-eval: steps driven by each run:";
+      for (long n : drivers.steps) std::cerr << " " << (total ? 100.0 * n / total : 0.0) << "%";
+      std::cerr << "; the driver changed " << drivers.changes << " times in " << r.returns.size() << " episodes\n";
+    }
     if (!worst_video.empty() || !worst_trace.empty())
       std::cerr << "ppo-eval: "
                 << kerb::env::record_worst(r, worst_video, worst_trace,

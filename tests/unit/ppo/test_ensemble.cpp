@@ -83,7 +83,7 @@ TEST(Ensemble, TheMedianRuleTakesTheMiddleMembersAction) {
     parse_ensemble_rule("mode");
     FAIL() << "an unknown rule was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("use mean, median or nearest"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("use mean, median, nearest or value"), std::string::npos) << e.what();
   }
 }
 
@@ -106,6 +106,85 @@ TEST(Ensemble, TheNearestRuleTakesTheActionNearestTheMembersMean) {
             evaluate(*q.model, c, 2, 7).returns);
   EXPECT_EQ(parse_ensemble_rule("nearest"), EnsembleRule::kNearest);
   fs::remove_all(dir);
+}
+
+namespace {
+// A policy's value of the observation reset seed 7 gives (the first every episode on seed 7 sees).
+double first_value(const Policy& p, const PpoConfig& c) {
+  auto e = make_env(c, true);
+  std::vector<std::uint8_t> obs(e->spec().obs_bytes());
+  e->reset(7, obs.data());
+  p.model->load_obs(obs.data(), 1);
+  p.model->forward(false);
+  return p.model->values()(0, 0);
+}
+}  // namespace
+
+TEST(Ensemble, TheValueRuleLetsTheMemberOfHighestValueDrive) {
+  const PpoConfig c = defaults_for("pendulum");
+  const Policy p = pendulum_policy(1), q = pendulum_policy(2);
+  const fs::path dir = fs::temp_directory_path() / "kerb_ensemble_value_test";
+  fs::create_directories(dir);
+  const double vp = first_value(p, c), vq = first_value(q, c);
+  ASSERT_GT(vp, vq);  // so q starts and p's value beats it at the first observation
+  const double a = first_action_alone(p, c, dir / "p.csv"), b = first_action_alone(q, c, dir / "q.csv");
+  ASSERT_NE(a, b);
+  EnsembleChoice choice(EnsembleRule::kValue);
+  choice.value_scales = {1.0, 1.0};
+  EnsembleDrivers drivers;
+  evaluate_ensemble({&q, &p}, c, 1, 7, "", (dir / "value.csv").string(), choice, &drivers);
+  EXPECT_NEAR(first_action(dir / "value.csv"), a, 1e-6);  // p took over on the first step
+  ASSERT_EQ(drivers.steps.size(), 2u);
+  EXPECT_EQ(drivers.steps[0] + drivers.steps[1], 200);  // Pendulum's 200 steps, each driven by one member
+  EXPECT_GE(drivers.changes, 1);
+  // A margin above the difference: q keeps the first step.
+  choice.value_margin = 2 * (vp - vq);
+  evaluate_ensemble({&q, &p}, c, 1, 7, "", (dir / "margin.csv").string(), choice);
+  EXPECT_NEAR(first_action(dir / "margin.csv"), b, 1e-6);
+  // The scales weigh the values: p's scaled to nearly nothing no longer beats q's by the margin.
+  choice.value_margin = 0.5 * (vp - vq);
+  choice.value_scales = {1.0, 0.5 * (vq + choice.value_margin) / vp};
+  ASSERT_GT(vq + choice.value_margin, 0);  // so a positive scale can bring p's value under it
+  evaluate_ensemble({&q, &p}, c, 1, 7, "", (dir / "scaled.csv").string(), choice);
+  EXPECT_NEAR(first_action(dir / "scaled.csv"), b, 1e-6);
+  // A margin no value difference reaches: the first member drives the whole way, as alone.
+  choice.value_scales = {1.0, 1.0};
+  choice.value_margin = 1e30;
+  EXPECT_EQ(evaluate_ensemble({&q, &p}, c, 2, 7, "", "", choice, &drivers).returns, evaluate(*q.model, c, 2, 7).returns);
+  EXPECT_EQ(drivers.steps[1], 0);
+  EXPECT_EQ(drivers.changes, 0);
+  EXPECT_EQ(parse_ensemble_rule("value"), EnsembleRule::kValue);
+  fs::remove_all(dir);
+}
+
+TEST(Ensemble, TheValueRuleRefusesMissingOrBadScales) {
+  const PpoConfig c = defaults_for("pendulum");
+  const Policy p = pendulum_policy(1), q = pendulum_policy(2);
+  EnsembleChoice choice(EnsembleRule::kValue);
+  try {
+    evaluate_ensemble({&p, &q}, c, 1, 7, "", "", choice);
+    FAIL() << "the value rule ran without scales";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--fit-value-scale"), std::string::npos) << e.what();
+  }
+  choice.value_scales = {1.0, 0.0};
+  EXPECT_THROW(evaluate_ensemble({&p, &q}, c, 1, 7, "", "", choice), std::invalid_argument);
+  choice.value_scales = {1.0, std::nan("")};
+  EXPECT_THROW(evaluate_ensemble({&p, &q}, c, 1, 7, "", "", choice), std::invalid_argument);
+  choice.value_scales = {1.0, 1.0};
+  choice.value_margin = -1;
+  EXPECT_THROW(evaluate_ensemble({&p, &q}, c, 1, 7, "", "", choice), std::invalid_argument);
+}
+
+TEST(Ensemble, EvaluationFitsTheValueScaleWithoutChangingTheDriving) {
+  const PpoConfig c = defaults_for("pendulum");
+  const Policy p = pendulum_policy(1);
+  double scale = 0;
+  const EvalResult fitted = evaluate(*p.model, c, 2, 7, "", false, 0, nullptr, "", &scale);
+  EXPECT_EQ(fitted.returns, evaluate(*p.model, c, 2, 7).returns);
+  EXPECT_TRUE(std::isfinite(scale));
+  EXPECT_NE(scale, 0.0);
+  EXPECT_THROW(evaluate(*p.model, c, 2, 7, "", true, 0, nullptr, "", &scale), std::invalid_argument);
 }
 
 TEST(Ensemble, MembersMustShareTheEnvAndItsObservation) {
