@@ -147,7 +147,7 @@ void env_action(ActorCritic& model, const ObsNormalizer* norm, const std::uint8_
 
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
                     const std::string& video, bool stochastic, std::uint64_t sample_seed, const ObsNormalizer* norm,
-                    const std::string& trace, double* value_scale) {
+                    const std::string& trace, ValueScale* value_scale) {
   if (value_scale && stochastic)
     throw std::invalid_argument("the value scale is fitted on the deterministic policy; drop --stochastic");
   SamplingRng rng(sample_seed);
@@ -171,7 +171,7 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
         };
       },
       hooks);
-  if (value_scale) *value_scale = fit.scale();
+  if (value_scale) *value_scale = {fit.scale(), fit.mean_scaled_value()};
   return scores;
 }
 
@@ -242,6 +242,11 @@ void check_value_rule(const EnsembleChoice& choice, std::size_t members) {
     if (!(std::isfinite(v) && v > 0))
       throw std::invalid_argument("a value scale must be a positive number, not " + std::to_string(v) +
                                   "; fit it with ppo-eval --checkpoint DIR --fit-value-scale");
+  if (!choice.value_offsets.empty() && choice.value_offsets.size() != members)
+    throw std::invalid_argument("the value rule takes no value offsets or one per member (" + std::to_string(members) +
+                                "), not " + std::to_string(choice.value_offsets.size()));
+  for (double v : choice.value_offsets)
+    if (!std::isfinite(v)) throw std::invalid_argument("a value offset must be a number, not " + std::to_string(v));
   if (!(std::isfinite(choice.value_margin) && choice.value_margin >= 0))
     throw std::invalid_argument("the value margin must be a number >= 0, not " + std::to_string(choice.value_margin));
 }
@@ -286,7 +291,10 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
         action[j] = combine(column, per_dimension);
       }
       if (rule == EnsembleRule::kValue) {
-        const auto value = [&](std::size_t m) { return choice.value_scales[m] * members[m]->model->values()(0, 0); };
+        const auto value = [&](std::size_t m) {
+          const double offset = choice.value_offsets.empty() ? 0.0 : choice.value_offsets[m];
+          return choice.value_scales[m] * members[m]->model->values()(0, 0) - offset;
+        };
         std::size_t best = 0;
         for (std::size_t m = 1; m < members.size(); ++m)
           if (value(m) > value(best)) best = m;

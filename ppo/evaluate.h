@@ -25,10 +25,14 @@ std::unique_ptr<env::Env> make_env(const PpoConfig& cfg, bool for_evaluation);
 // trace writes its steps as CSV (env/core/episode_trace.h).
 // norm: the run's observation normaliser, applied frozen (nullptr: observations as the env gives them).
 // value_scale: when given, fitted on these episodes (ppo/value_scale.h): the true-reward units per
-// unit of the run's value, which the ensemble's value rule needs; deterministic policy only.
+// unit of the run's value, which the ensemble's value rule needs, and the mean scaled value over
+// them; deterministic policy only.
+struct ValueScale {
+  double scale = 0, mean_value = 0;
+};
 EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std::uint64_t seed_base,
                     const std::string& video = "", bool stochastic = false, std::uint64_t sample_seed = 0,
-                    const ObsNormalizer* norm = nullptr, const std::string& trace = "", double* value_scale = nullptr);
+                    const ObsNormalizer* norm = nullptr, const std::string& trace = "", ValueScale* value_scale = nullptr);
 
 // A trained policy as a run directory holds it: model.bin's weights and, with norm_obs, the
 // normaliser saved after them. Throws naming the file and what is wrong.
@@ -52,7 +56,8 @@ void read_policy(std::istream& in, const std::string& path, Policy& p);
 // on a tie, so two members drive as the first): it never mixes two members' ways through a bend,
 // and on CarRacing it drives no better than the mean (results/carracing_cnn_triple/).
 // The value rule lets one member drive at a time, the one whose critic rates the current
-// observation highest (each value times its run's scale, in the true reward's units): the first
+// observation highest (each value times its run's scale, in the true reward's units, less its
+// offset when given, e.g. the run's mean scaled value on its own episodes): the first
 // member starts each episode, and another takes over only when its value beats the driver's by
 // more than value_margin. With exact values, driving each state with the member of highest value
 // does at least as well as the best member from every state; with a critic's estimates it is a bet,
@@ -64,7 +69,8 @@ enum class EnsembleRule { kMean, kMedian, kNearest, kValue };
 EnsembleRule parse_ensemble_rule(const std::string& name);
 struct EnsembleChoice {
   EnsembleRule rule = EnsembleRule::kMean;
-  std::vector<double> value_scales;  // the value rule's: one per member, in order, each > 0
+  std::vector<double> value_scales;   // the value rule's: one per member, in order, each > 0
+  std::vector<double> value_offsets;  // the value rule's: none, or one per member
   double value_margin = 0;           // the value rule's, in the true reward's units, >= 0
   EnsembleChoice(EnsembleRule r = EnsembleRule::kMean) : rule(r) {}  // NOLINT: a rule is a choice
 };

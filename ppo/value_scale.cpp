@@ -28,6 +28,7 @@ void ValueScaleFit::end_episode(bool terminated) {
     const double x = values_[t] - discount_to_tail * tail;
     sxy_ += x * ret;
     sxx_ += x * x;
+    sum_values_ += values_[t];
     ++steps_;
   }
   values_.clear();
@@ -39,5 +40,7 @@ double ValueScaleFit::scale() const {
   if (!(sxx_ > 0)) throw std::runtime_error("value scale: the values do not vary along the episodes; nothing to fit");
   return sxy_ / sxx_;
 }
+
+double ValueScaleFit::mean_scaled_value() const { return scale() * sum_values_ / static_cast<double>(steps_); }
 
 }  // namespace kerb::ppo

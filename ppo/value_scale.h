@@ -23,10 +23,13 @@ class ValueScaleFit {
   // True-reward units per unit of value; throws std::runtime_error before any step entered the fit
   // or when the values do not vary along the episodes (nothing to fit).
   double scale() const;
+  // The mean value over the fitted steps, in true-reward units (scale() times the mean value): the
+  // level the run's critic sits at on its own episodes.
+  double mean_scaled_value() const;
 
  private:
   double gamma_;
-  double sxy_ = 0, sxx_ = 0;
+  double sxy_ = 0, sxx_ = 0, sum_values_ = 0;
   long steps_ = 0;
   std::vector<double> values_, rewards_;  // the episode so far
 };

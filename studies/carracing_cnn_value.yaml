@@ -22,7 +22,10 @@
 # on its validation tracks (seeds 3, 4: 137.6, 148.9), and margin 0, the best of 0, 5, 10, 20, 40
 # and 80 (849.4 +- 48.9; the mean rule 867.0 +- 93.1, seed 3 alone 875.4 +- 43.8). Seed 4's scaled
 # values exceed seed 3's nearly everywhere, so it drives 99.9% of the steps though it is the weaker
-# run alone (848.8 +- 49.8): the critics' levels differ by more than the states do.
+# run alone (848.8 +- 49.8): the critics' levels differ by more than the states do. Subtracting
+# each run's mean scaled value on its own validation episodes (--value-offsets 500.0 565.1) levels
+# them (the drivers change hands 130-9073 times in 100 episodes for margins 40-0), and is at best
+# 868.6 +- 48.3 (margin 40), below seed 3 alone, which a larger margin approaches: not carried on.
 # Run: study run carracing_cnn_value (three runs at once, one thread each), then score with
 # ppo-eval --checkpoint A --ensemble B [C] --episodes 100 --threads 1 [--ensemble-rule value].
 name: carracing_cnn_value

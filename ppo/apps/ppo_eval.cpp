@@ -4,7 +4,7 @@
 //            [--out eval.json] [--threads N] [--stochastic [--sample-seed S]] [--beta-action mean|mode]
 //            [--fit-value-scale]
 //            [--ensemble DIR2 DIR3 ... [--ensemble-rule mean|median|nearest|value
-//             [--value-scales S1 S2 ... [--value-margin M]]]]
+//             [--value-scales S1 S2 ... [--value-offsets O1 O2 ...] [--value-margin M]]]]
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
   app.add_option("--value-scales", value_scales,
                  "the value rule's scales, one per run in the order given (--checkpoint first), each from "
                  "--fit-value-scale");
+  std::vector<double> value_offsets;
+  app.add_option("--value-offsets", value_offsets,
+                 "the value rule's offsets, one per run, subtracted from its scaled value (e.g. its value_mean "
+                 "from --fit-value-scale, so that each run's level counts as zero)");
   double value_margin = 0;
   app.add_option("--value-margin", value_margin,
                  "the value rule's margin in true-reward units: another run takes over only when its value beats "
@@ -93,8 +97,8 @@ int main(int argc, char** argv) {
                  "and --ensemble\n";
     return 2;
   }
-  if (!value_scales.empty() && ensemble_rule != "value") {
-    std::cerr << "ppo-eval: --value-scales and --value-margin are the value rule's; add --ensemble-rule value\n";
+  if ((!value_scales.empty() || !value_offsets.empty()) && ensemble_rule != "value") {
+    std::cerr << "ppo-eval: --value-scales, --value-offsets and --value-margin are the value rule's; add --ensemble-rule value\n";
     return 2;
   }
   if (stochastic && !ensemble.empty()) {
@@ -104,6 +108,7 @@ int main(int argc, char** argv) {
   try {
     EnsembleChoice choice(parse_ensemble_rule(ensemble_rule));
     choice.value_scales = value_scales;
+    choice.value_offsets = value_offsets;
     choice.value_margin = value_margin;
     PpoConfig cfg = load_run_config(dir);
     if (!beta_action.empty()) cfg.beta_action = beta_action;
@@ -122,7 +127,7 @@ int main(int argc, char** argv) {
     check_ensemble(cfgs, dirs);
     std::vector<const Policy*> members{&policy};
     for (const Policy& p : others) members.push_back(&p);
-    double value_scale = 0;
+    ValueScale value_scale;
     EnsembleDrivers drivers;
     const auto run = [&](int n, std::uint64_t first, const std::string& v, const std::string& t) {
       if (others.empty())
@@ -139,10 +144,11 @@ int main(int argc, char** argv) {
     std::string text = kerb::env::scores_json(r, dir, cfg.env, cfg.continuous, seed, label);
     if (!others.empty() || fit_value_scale) {
       auto j = nlohmann::ordered_json::parse(text);
-      if (fit_value_scale) j["value_scale"] = value_scale;
+      if (fit_value_scale) j["value_scale"] = value_scale.scale, j["value_mean"] = value_scale.mean_value;
       if (!others.empty()) j["ensemble"] = dirs;  // which runs drove, beside "checkpoint" (the first)
       if (choice.rule == EnsembleRule::kValue) {
         j["value_scales"] = choice.value_scales;
+        if (!choice.value_offsets.empty()) j["value_offsets"] = choice.value_offsets;
         j["value_margin"] = choice.value_margin;
       }
       if (!others.empty() && one_driver) j["drivers"] = {{"steps", drivers.steps}, {"changes", drivers.changes}};
@@ -151,7 +157,9 @@ int main(int argc, char** argv) {
     std::cout << text;
     if (!out.empty()) kerb::util::write_file_atomic(out, text);
     std::cerr << "ppo-eval: " << kerb::env::scores_summary(r, cfg.env == "carracing") << "\n";
-    if (fit_value_scale) std::cerr << "ppo-eval: value scale " << value_scale << " true-reward units per unit of value\n";
+    if (fit_value_scale)
+      std::cerr << "ppo-eval: value scale " << value_scale.scale << " true-reward units per unit of value; mean scaled value "
+                << value_scale.mean_value << "\n";
     if (!others.empty() && one_driver) {
       long total = 0;
       for (long n : drivers.steps) total += n;

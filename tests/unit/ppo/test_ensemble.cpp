@@ -147,8 +147,14 @@ TEST(Ensemble, TheValueRuleLetsTheMemberOfHighestValueDrive) {
   ASSERT_GT(vq + choice.value_margin, 0);  // so a positive scale can bring p's value under it
   evaluate_ensemble({&q, &p}, c, 1, 7, "", (dir / "scaled.csv").string(), choice);
   EXPECT_NEAR(first_action(dir / "scaled.csv"), b, 1e-6);
-  // A margin no value difference reaches: the first member drives the whole way, as alone.
+  // Offsets move a member's level: p's lifted by its whole lead, q keeps the first step.
   choice.value_scales = {1.0, 1.0};
+  choice.value_margin = 0;
+  choice.value_offsets = {0.0, 2 * (vp - vq)};
+  evaluate_ensemble({&q, &p}, c, 1, 7, "", (dir / "offset.csv").string(), choice);
+  EXPECT_NEAR(first_action(dir / "offset.csv"), b, 1e-6);
+  choice.value_offsets.clear();
+  // A margin no value difference reaches: the first member drives the whole way, as alone.
   choice.value_margin = 1e30;
   EXPECT_EQ(evaluate_ensemble({&q, &p}, c, 2, 7, "", "", choice, &drivers).returns, evaluate(*q.model, c, 2, 7).returns);
   EXPECT_EQ(drivers.steps[1], 0);
@@ -174,16 +180,20 @@ TEST(Ensemble, TheValueRuleRefusesMissingOrBadScales) {
   choice.value_scales = {1.0, 1.0};
   choice.value_margin = -1;
   EXPECT_THROW(evaluate_ensemble({&p, &q}, c, 1, 7, "", "", choice), std::invalid_argument);
+  choice.value_margin = 0;
+  choice.value_offsets = {1.0};  // one per member, or none
+  EXPECT_THROW(evaluate_ensemble({&p, &q}, c, 1, 7, "", "", choice), std::invalid_argument);
 }
 
 TEST(Ensemble, EvaluationFitsTheValueScaleWithoutChangingTheDriving) {
   const PpoConfig c = defaults_for("pendulum");
   const Policy p = pendulum_policy(1);
-  double scale = 0;
+  ValueScale scale;
   const EvalResult fitted = evaluate(*p.model, c, 2, 7, "", false, 0, nullptr, "", &scale);
   EXPECT_EQ(fitted.returns, evaluate(*p.model, c, 2, 7).returns);
-  EXPECT_TRUE(std::isfinite(scale));
-  EXPECT_NE(scale, 0.0);
+  EXPECT_TRUE(std::isfinite(scale.scale));
+  EXPECT_NE(scale.scale, 0.0);
+  EXPECT_TRUE(std::isfinite(scale.mean_value));
   EXPECT_THROW(evaluate(*p.model, c, 2, 7, "", true, 0, nullptr, "", &scale), std::invalid_argument);
 }
 

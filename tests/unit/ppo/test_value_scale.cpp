@@ -28,6 +28,9 @@ TEST(ValueScale, RecoversTheScaleOfATerminatedEpisode) {
   fit.end_episode(true);
   EXPECT_EQ(fit.steps(), 7);
   EXPECT_NEAR(fit.scale(), 7.5, 1e-9);
+  double mean_return = 0;
+  for (double x : v) mean_return += 7.5 * x / 7.0;
+  EXPECT_NEAR(fit.mean_scaled_value(), mean_return, 1e-9);  // the level of the returns it was fitted on
 }
 
 TEST(ValueScale, BootstrapsATimeLimitWithTheLastValue) {
