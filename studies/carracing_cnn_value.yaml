@@ -13,7 +13,8 @@
 #   committed before any of seeds 12-14 is scored.
 # - On the 100 held-out tracks (2e9..), each run alone, the three pairs and the triple are scored
 #   with the mean rule and with the value rule. An ensemble passes at >= 880 with std <= 60.
-# - The pair 12 + 13 with the mean rule is the pair recipe's sixth trial.
+# - The pair 12 + 13 with the mean rule is the pair recipe's sixth trial. The two of 12-14 with the
+#   best validation scores alone, as one (mean rule), is reported as the pick a user could make.
 # - The value rule replaces the mean as the recipe's rule if, over the three pairs and the triple,
 #   it passes more of them than the mean does and fails none that the mean passes; the 3e9.. and
 #   the validation tracks are reported beside it.
