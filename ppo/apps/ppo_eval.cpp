@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
                  "and --ensemble\n";
     return 2;
   }
-  if ((!value_scales.empty() || !value_offsets.empty()) && ensemble_rule != "value") {
+  if ((!value_scales.empty() || !value_offsets.empty() || value_margin != 0) && ensemble_rule != "value") {
     std::cerr << "ppo-eval: --value-scales, --value-offsets and --value-margin are the value rule's; add --ensemble-rule value\n";
     return 2;
   }
