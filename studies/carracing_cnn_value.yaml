@@ -27,6 +27,10 @@
 # each run's mean scaled value on its own validation episodes (--value-offsets 500.0 565.1) levels
 # them (the drivers change hands 130-9073 times in 100 episodes for margins 40-0), and is at best
 # 868.6 +- 48.3 (margin 40), below seed 3 alone, which a larger margin approaches: not carried on.
+# Scored: the pair 12 + 13 880.3 +- 58.2 passes (the pair passes three trials of six); the triple
+# 881.6 +- 41.1 passes; 12 + 14 passes, 13 + 14 (the validation pick) fails at 878.8 +- 42.5. The
+# value rule fails all four (850.1-868.8, below the mean rule on each): the mean stays. The runs
+# took 95.8-97.9 min, three at once on the two cores.
 # Run: study run carracing_cnn_value (three runs at once, one thread each), then score with
 # ppo-eval --checkpoint A --ensemble B [C] --episodes 100 --threads 1 [--ensemble-rule value].
 name: carracing_cnn_value
