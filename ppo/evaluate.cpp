@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -153,13 +154,15 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
   SamplingRng rng(sample_seed);
   std::vector<std::uint8_t> seen;
   std::vector<float> u(model.head().action_width());
-  ValueScaleFit fit(cfg.gamma);
+  // Only a fit that is asked for is made: its discount must be below 1, a run's need not be.
+  std::optional<ValueScaleFit> fit;
+  if (value_scale) fit.emplace(cfg.gamma);
   double value = 0;  // of the observation last acted on
   env::EpisodeObserver hooks;
-  if (value_scale)
+  if (fit)
     hooks.on_result = [&](int, const float*, const env::EnvStep& r) {
-      fit.step(value, r.reward);
-      if (r.episode_done) fit.end_episode(r.terminated);
+      fit->step(value, r.reward);
+      if (r.episode_done) fit->end_episode(r.terminated);
     };
   const EvalResult scores = play(
       cfg, episodes, seed_base, video, trace,
@@ -167,11 +170,11 @@ EvalResult evaluate(ActorCritic& model, const PpoConfig& cfg, int episodes, std:
         seen.resize(norm ? spec.obs_bytes() : 0);
         return [&](const std::uint8_t* obs, float* action) {
           env_action(model, norm, obs, seen, u, stochastic ? &rng : nullptr, action);
-          value = model.values()(0, 0);
+          if (fit) value = model.values()(0, 0);
         };
       },
       hooks);
-  if (value_scale) *value_scale = {fit.scale(), fit.mean_scaled_value()};
+  if (fit) *value_scale = {fit->scale(), fit->mean_scaled_value()};
   return scores;
 }
 
@@ -268,6 +271,7 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
   struct Scratch {
     std::vector<std::uint8_t> seen;
     std::vector<float> u, a;
+    double value = 0;  // the value rule's: the member's scaled value of this step's observation
   };
   std::vector<Scratch> scratch(members.size());
   std::vector<float> column(members.size());  // one action dimension over the members
@@ -284,24 +288,26 @@ EvalResult evaluate_ensemble(const std::vector<const Policy*>& members, const Pp
         Scratch& s = scratch[m];
         env_action(*members[m]->model, members[m]->norm.get(), obs, s.seen, s.u, nullptr, s.a.data());
       }
+      if (rule == EnsembleRule::kValue) {
+        std::size_t best = 0;
+        for (std::size_t m = 0; m < members.size(); ++m) {
+          const double offset = choice.value_offsets.empty() ? 0.0 : choice.value_offsets[m];
+          scratch[m].value = choice.value_scales[m] * members[m]->model->values()(0, 0) - offset;
+          if (scratch[m].value > scratch[best].value) best = m;
+        }
+        if (best != driver && scratch[best].value > scratch[driver].value + choice.value_margin)
+          driver = best, ++tally.changes;
+        std::copy(scratch[driver].a.begin(), scratch[driver].a.end(), action);
+        ++tally.steps[driver];
+        return;
+      }
       // The nearest rule starts from the mean, then drives with the member nearest it.
       const EnsembleRule per_dimension = rule == EnsembleRule::kMedian ? EnsembleRule::kMedian : EnsembleRule::kMean;
       for (int j = 0; j < dim; ++j) {
         for (std::size_t m = 0; m < members.size(); ++m) column[m] = scratch[m].a[j];
         action[j] = combine(column, per_dimension);
       }
-      if (rule == EnsembleRule::kValue) {
-        const auto value = [&](std::size_t m) {
-          const double offset = choice.value_offsets.empty() ? 0.0 : choice.value_offsets[m];
-          return choice.value_scales[m] * members[m]->model->values()(0, 0) - offset;
-        };
-        std::size_t best = 0;
-        for (std::size_t m = 1; m < members.size(); ++m)
-          if (value(m) > value(best)) best = m;
-        if (best != driver && value(best) > value(driver) + choice.value_margin) driver = best, ++tally.changes;
-        std::copy(scratch[driver].a.begin(), scratch[driver].a.end(), action);
-        ++tally.steps[driver];
-      } else if (rule == EnsembleRule::kNearest) {
+      if (rule == EnsembleRule::kNearest) {
         const std::size_t m = nearest_member(scratch, dim, action);
         if (m != driver && !episode_start) ++tally.changes;
         driver = m;

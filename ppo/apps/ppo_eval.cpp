@@ -129,13 +129,14 @@ int main(int argc, char** argv) {
     for (const Policy& p : others) members.push_back(&p);
     ValueScale value_scale;
     EnsembleDrivers drivers;
-    const auto run = [&](int n, std::uint64_t first, const std::string& v, const std::string& t) {
+    // The scored episodes fill value_scale and drivers; a worst-track replay passes neither.
+    const auto run = [&](int n, std::uint64_t first, const std::string& v, const std::string& t, ValueScale* fit,
+                         EnsembleDrivers* tally) {
       if (others.empty())
-        return evaluate(*policy.model, cfg, n, first, v, stochastic, sample_seed, policy.norm.get(), t,
-                        fit_value_scale ? &value_scale : nullptr);
-      return evaluate_ensemble(members, cfg, n, first, v, t, choice, &drivers);
+        return evaluate(*policy.model, cfg, n, first, v, stochastic, sample_seed, policy.norm.get(), t, fit);
+      return evaluate_ensemble(members, cfg, n, first, v, t, choice, tally);
     };
-    const EvalResult r = run(episodes, seed, video, trace);
+    const EvalResult r = run(episodes, seed, video, trace, fit_value_scale ? &value_scale : nullptr, &drivers);
     const bool one_driver = choice.rule == EnsembleRule::kNearest || choice.rule == EnsembleRule::kValue;
     const std::string label =
         others.empty() ? policy_label(cfg, stochastic)
@@ -171,7 +172,7 @@ int main(int argc, char** argv) {
       std::cerr << "ppo-eval: "
                 << kerb::env::record_worst(r, worst_video, worst_trace,
                                            [&](std::uint64_t track, const std::string& v, const std::string& t) {
-                                             return run(1, track, v, t);
+                                             return run(1, track, v, t, nullptr, nullptr);
                                            })
                 << "\n";
     return 0;
