@@ -49,16 +49,22 @@ for s in "${seeds[@]}"; do
     "$train" --continuous --config carracing_cnn --seed "$s" --threads 1 --out "$dir" > "$dir/log.txt" 2>&1 &
   fi
 done
-# Each run's last progress line once a minute (steps, steps/s, recent return, last evaluation, ETA).
-while [ -n "$(jobs -rp)" ]; do
-  sleep "$poll"
+# Each run's last progress line once a minute (steps, steps/s, recent return, last evaluation, ETA),
+# and once more when all have ended, so even runs shorter than a poll report where they stopped.
+progress() {
+  local s line
   for s in "${seeds[@]}"; do
     line=$(grep '^step' "$out/seed$s/log.txt" | tail -1 || true)
-    [ -n "$line" ] && echo "seed $s: $line"
+    if [ -n "$line" ]; then echo "seed $s: $line"; fi
   done
+}
+while [ -n "$(jobs -rp)" ]; do
+  sleep "$poll"
+  progress
 done
 status=0
 for p in $(jobs -p); do wait "$p" || status=$?; done
+progress
 for s in "${seeds[@]}"; do
   finished "$out/seed$s" || {
     echo "$me: seed $s did not finish (exit $status); see $out/seed$s/log.txt, and rerun the same" \
