@@ -120,6 +120,10 @@ set_tests_properties(scripts.compact_study PROPERTIES LABELS unit)
 add_test(NAME scripts.carracing_ensemble COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_carracing_ensemble.sh
   ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(scripts.carracing_ensemble PROPERTIES LABELS unit)
+# scripts/carracing-draws.sh: every pair and triple scored once, resumed, summarised, refusals.
+add_test(NAME scripts.carracing_draws COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_carracing_draws.sh
+  ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(scripts.carracing_draws PROPERTIES LABELS unit)
 
 # cmake --install into a temporary prefix, then tests/consumer built with find_package(Kerb).
 add_test(NAME install.consumer COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-install.sh ${CMAKE_BINARY_DIR})
