@@ -7,7 +7,8 @@
 #   k<K>/<name>+<name>[+...].json   each draw's ppo-eval --out (kept and reused if present, so an
 #                                   interrupted call continues where it stopped)
 #   draws.csv                       a row per draw: size, members, mean, std, iqm, laps, under_750, passes
-#   draws.md                        per size: draws, passing, mean of means, lowest and highest mean
+#   draws.md                        per size: draws, passing, mean of means (each with its jackknife
+#                                   standard error over the runs), lowest and highest mean
 # A run is DIR (named by its folder) or NAME=DIR. PPO_EVAL, JOBS (2 at a time), EPISODES (100) and
 # SEED (ppo-eval's first track, 2e9: the held-out tracks) may be set in the environment.
 #   scripts/carracing-draws.sh OUT_DIR RUN RUN [RUN ...]
@@ -93,12 +94,31 @@ with open(f"{out}/draws.csv", "w", newline="") as f:
     w.writeheader()
     for r in rows:
         w.writerow({**r, **{c: f"{r[c]:.1f}" for c in ("mean", "std", "iqm")}, "laps": f"{r['laps']:.2f}"})
-lines = [f"Every draw on {episodes} tracks from {seed} (mean rule; passes: mean >= 880, std <= 60).", "",
-         "| size | draws | pass | mean of means | lowest | highest | mean IQM |", "|---|---|---|---|---|---|---|"]
+def jackknife(d, stat):
+    """stat over the draws and its jackknife standard error over the runs: each run left out in turn
+    with every draw it is in (the draws share runs, so their own count overstates the evidence)."""
+    runs = sorted({m for r in d for m in r["members"].split("+")})
+    value = stat(d)
+    left = [[r for r in d if m not in r["members"].split("+")] for m in runs]
+    if any(not l for l in left):
+        return value, None
+    loo = [stat(l) for l in left]
+    mean = sum(loo) / len(loo)
+    return value, ((len(runs) - 1) / len(runs) * sum((x - mean) ** 2 for x in loo)) ** 0.5
+def se(x, digits):
+    return "" if x is None else f" ± {x:.{digits}f}"
+mean_of = lambda d: sum(r["mean"] for r in d) / len(d)
+share_of = lambda d: sum(r["passes"] for r in d) / len(d)
+lines = [f"Every draw on {episodes} tracks from {seed} (mean rule; passes: mean >= 880, std <= 60). "
+         "± is the jackknife standard error over the runs (none when a run is in every draw).", "",
+         "| size | draws | pass | share passing | mean of means | lowest | highest | mean IQM |",
+         "|---|---|---|---|---|---|---|---|"]
 for k in sizes:
     d = [r for r in rows if r["size"] == int(k)]
     means = [r["mean"] for r in d]
-    lines.append(f"| {k} | {len(d)} | {sum(r['passes'] for r in d)} | {sum(means) / len(d):.1f} | "
+    m, m_se = jackknife(d, mean_of)
+    p, p_se = jackknife(d, share_of)
+    lines.append(f"| {k} | {len(d)} | {sum(r['passes'] for r in d)} | {p:.2f}{se(p_se, 2)} | {m:.1f}{se(m_se, 1)} | "
                  f"{min(means):.1f} | {max(means):.1f} | {sum(r['iqm'] for r in d) / len(d):.1f} |")
 open(f"{out}/draws.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))

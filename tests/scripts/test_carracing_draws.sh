@@ -58,8 +58,8 @@ grep -q -- "--checkpoint $R/a --ensemble $R/b $R/c --episodes 4 --seed 200000000
 [ -f "$work/o/k2/c+w.json" ] || fail "a named run's draw is not filed under its name"
 [ "$(grep -c ',1$' "$work/o/draws.csv")" = 1 ] || fail "passing draws: $(cat "$work/o/draws.csv")"
 grep -q "^3,a+b+c,885.0,50.0,885.0,0.25,1,1$" "$work/o/draws.csv" || fail "the row of a+b+c: $(cat "$work/o/draws.csv")"
-grep -q "^| 2 | 6 | 0 | 825.0 | 775.0 | 875.0 | 825.0 |$" "$work/o/draws.md" || fail "the pairs' summary: $(cat "$work/o/draws.md")"
-grep -q "^| 3 | 4 | 1 | 810.0 | 785.0 | 885.0 | 810.0 |$" "$work/o/draws.md" || fail "the triples' summary: $(cat "$work/o/draws.md")"
+grep -q "^| 2 | 6 | 0 | 0.00 ± 0.00 | 825.0 ± 50.0 | 775.0 | 875.0 | 825.0 |$" "$work/o/draws.md" || fail "the pairs' summary: $(cat "$work/o/draws.md")"
+grep -q "^| 3 | 4 | 1 | 0.25 ± 0.75 | 810.0 ± 75.0 | 785.0 | 885.0 | 810.0 |$" "$work/o/draws.md" || fail "the triples' summary: $(cat "$work/o/draws.md")"
 
 : > "$CALLS"
 "$scripts/carracing-draws.sh" "$work/o" "$R/a" "$R/b" "$R/c" "w=$R/weak" > "$work/out"
