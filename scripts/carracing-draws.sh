@@ -45,7 +45,7 @@ combinations() {
   python3 -c 'import itertools, sys
 for c in itertools.combinations(range(int(sys.argv[1])), int(sys.argv[2])): print(*c)' "$n" "$1"
 }
-score() {  # FILE INDEX...: one draw, unless its file exists
+score() {  # FILE INDEX...: one draw, the first index driving with the others as one
   local file=$1 first=$2
   shift 2
   local members=()
@@ -54,21 +54,36 @@ score() {  # FILE INDEX...: one draw, unless its file exists
     --seed "$seed" --threads 1 --out "$file" > "$file.log" 2>&1 \
     && rm -f "$file.log" || echo "$me: ppo-eval for $file failed; see $file.log" >&2
 }
-todo=0 total=0 expected=()
+# Every draw's file and members first, so the progress lines know how many are left.
+expected=() pending=() members_of=()
 for k in $sizes; do
   mkdir -p "$out/k$k"
   while read -r -a idx; do
     label=${names[${idx[0]}]}
     for i in "${idx[@]:1}"; do label+="+${names[$i]}"; done
-    total=$((total + 1))
     expected+=("$out/k$k/$label.json")
     [ -f "$out/k$k/$label.json" ] && continue
-    todo=$((todo + 1))
-    score "$out/k$k/$label.json" "${idx[@]}" &
-    while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
+    pending+=("$out/k$k/$label.json") members_of+=("${idx[*]}")
   done < <(combinations "$k")
 done
+todo=${#pending[@]} total=${#expected[@]}
+start=$SECONDS last_done=0
+progress() {  # a line each time draws have ended: how many are done, and when the rest will be
+  local done=0 file
+  for file in "${pending[@]}"; do [ -f "$file" ] && done=$((done + 1)); done
+  [ "$done" -gt "$last_done" ] || return 0
+  last_done=$done
+  local spent=$((SECONDS - start))
+  echo "$me: $done of $todo draws scored ($((spent / done)) s each with $jobs_max at a time, ETA $(( spent * (todo - done) / done / 60 )) min)"
+}
+for j in "${!pending[@]}"; do
+  # shellcheck disable=SC2086  # the members' indices, split on purpose
+  score "${pending[$j]}" ${members_of[$j]} &
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; progress; done
+done
+while [ -n "$(jobs -rp)" ]; do wait -n || true; progress; done
 wait
+progress  # the draws that ended after the last check
 # A draw is done when its file is there (ppo-eval writes it atomically at the end).
 for file in "${expected[@]}"; do
   [ -f "$file" ] || { echo "$me: not every draw was scored; rerun the same command to score the rest" >&2; exit 1; }
@@ -76,7 +91,7 @@ done
 echo "$me: $todo of $total draws scored now, the rest were there"
 # The summary reads this call's draws only, so other runs' draws under OUT_DIR do not mix in.
 python3 - "$out" "$episodes" "$seed" "$sizes" "${expected[@]}" <<'PY'
-import csv, json, os, sys
+import csv, io, json, os, sys
 out, episodes, seed, sizes, paths = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4].split(), sys.argv[5:]
 rows = []
 for k in sizes:
@@ -89,11 +104,16 @@ for k in sizes:
         rows.append({"size": int(k), "members": os.path.basename(path)[:-5], "mean": e["mean"],
                      "std": e["std"], "iqm": e["distribution"]["iqm"], "laps": e["lap_finished_rate"],
                      "under_750": under, "passes": int(e["mean"] >= 880 and e["std"] <= 60)})
-with open(f"{out}/draws.csv", "w", newline="") as f:
+def write_atomic(path, text):
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+with io.StringIO() as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0]), lineterminator="\n")
     w.writeheader()
     for r in rows:
         w.writerow({**r, **{c: f"{r[c]:.1f}" for c in ("mean", "std", "iqm")}, "laps": f"{r['laps']:.2f}"})
+    write_atomic(f"{out}/draws.csv", f.getvalue())
 def jackknife(d, stat):
     """stat over the draws and its jackknife standard error over the runs: each run left out in turn
     with every draw it is in (the draws share runs, so their own count overstates the evidence)."""
@@ -120,6 +140,6 @@ for k in sizes:
     p, p_se = jackknife(d, share_of)
     lines.append(f"| {k} | {len(d)} | {sum(r['passes'] for r in d)} | {p:.2f}{se(p_se, 2)} | {m:.1f}{se(m_se, 1)} | "
                  f"{min(means):.1f} | {max(means):.1f} | {sum(r['iqm'] for r in d) / len(d):.1f} |")
-open(f"{out}/draws.md", "w").write("\n".join(lines) + "\n")
+write_atomic(f"{out}/draws.md", "\n".join(lines) + "\n")
 print("\n".join(lines))
 PY

@@ -56,6 +56,7 @@ JOBS=0 refused "no jobs" "JOBS must be a positive integer" "$work/o" "$R/a" "$R/
 grep -q -- "--checkpoint $R/a --ensemble $R/b $R/c --episodes 4 --seed 2000000000 --threads 1 --out $work/o/k3/a+b+c.json" "$CALLS" \
   || fail "the triple a+b+c was not scored with its members: $(cat "$CALLS")"
 [ -f "$work/o/k2/c+w.json" ] || fail "a named run's draw is not filed under its name"
+grep -q "^carracing-draws: 10 of 10 draws scored (.* ETA 0 min)$" "$work/out" || fail "no progress line: $(cat "$work/out")"
 [ "$(grep -c ',1$' "$work/o/draws.csv")" = 1 ] || fail "passing draws: $(cat "$work/o/draws.csv")"
 grep -q "^3,a+b+c,885.0,50.0,885.0,0.25,1,1$" "$work/o/draws.csv" || fail "the row of a+b+c: $(cat "$work/o/draws.csv")"
 grep -q "^| 2 | 6 | 0 | 0.00 ± 0.00 | 825.0 ± 50.0 | 775.0 | 875.0 | 825.0 |$" "$work/o/draws.md" || fail "the pairs' summary: $(cat "$work/o/draws.md")"
