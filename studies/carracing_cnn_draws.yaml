@@ -11,6 +11,9 @@
 #   4, 12-17: 28 pairs, 56 triples) on the held-out tracks. The share that passes and the mean of
 #   their means estimate what one blind draw of the recipe scores; the draws share members, so they
 #   are not independent trials and no CI is claimed from their count.
+# Scored: the triple 823.3 +- 143.3 and the pair 15 + 16 872.4 +- 57.4 fail (the triple passes one
+# trial of three, the pair three of seven); of the draws, 7 of 28 pairs and 13 of 56 triples pass,
+# a pair 861.5 on average and a triple 867.3. The runs took 93.6-94.1 min, three at once.
 # Run: study run carracing_cnn_draws (three runs at once, one thread each), then
 #   scripts/carracing-draws.sh (every pair and triple of the runs it is given).
 name: carracing_cnn_draws
