@@ -90,9 +90,11 @@ for file in "${expected[@]}"; do
 done
 echo "$me: $todo of $total draws scored now, the rest were there"
 # The summary reads this call's draws only, so other runs' draws under OUT_DIR do not mix in.
-python3 - "$out" "$episodes" "$seed" "$sizes" "${expected[@]}" <<'PY'
+python3 - "$(dirname "$0")" "$out" "$episodes" "$seed" "$sizes" "${expected[@]}" <<'PY'
 import csv, io, json, os, sys
-out, episodes, seed, sizes, paths = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4].split(), sys.argv[5:]
+sys.path.insert(0, sys.argv[1])
+from draws_stats import jackknife, passes
+out, episodes, seed, sizes, paths = sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5].split(), sys.argv[6:]
 rows = []
 for k in sizes:
     for path in [p for p in paths if os.path.basename(os.path.dirname(p)) == f"k{k}"]:
@@ -103,7 +105,7 @@ for k in sizes:
         under = sum(r < 750 for r in e["returns"])
         rows.append({"size": int(k), "members": os.path.basename(path)[:-5], "mean": e["mean"],
                      "std": e["std"], "iqm": e["distribution"]["iqm"], "laps": e["lap_finished_rate"],
-                     "under_750": under, "passes": int(e["mean"] >= 880 and e["std"] <= 60)})
+                     "under_750": under, "passes": int(passes(e["mean"], e["std"]))})
 def write_atomic(path, text):
     with open(path + ".tmp", "w") as f:
         f.write(text)
@@ -114,17 +116,7 @@ with io.StringIO() as f:
     for r in rows:
         w.writerow({**r, **{c: f"{r[c]:.1f}" for c in ("mean", "std", "iqm")}, "laps": f"{r['laps']:.2f}"})
     write_atomic(f"{out}/draws.csv", f.getvalue())
-def jackknife(d, stat):
-    """stat over the draws and its jackknife standard error over the runs: each run left out in turn
-    with every draw it is in (the draws share runs, so their own count overstates the evidence)."""
-    runs = sorted({m for r in d for m in r["members"].split("+")})
-    value = stat(d)
-    left = [[r for r in d if m not in r["members"].split("+")] for m in runs]
-    if any(not l for l in left):
-        return value, None
-    loo = [stat(l) for l in left]
-    mean = sum(loo) / len(loo)
-    return value, ((len(runs) - 1) / len(runs) * sum((x - mean) ** 2 for x in loo)) ** 0.5
+members = lambda r: r["members"].split("+")
 def se(x, digits):
     return "" if x is None else f" ± {x:.{digits}f}"
 mean_of = lambda d: sum(r["mean"] for r in d) / len(d)
@@ -136,8 +128,8 @@ lines = [f"Every draw on {episodes} tracks from {seed} (mean rule; passes: mean 
 for k in sizes:
     d = [r for r in rows if r["size"] == int(k)]
     means = [r["mean"] for r in d]
-    m, m_se = jackknife(d, mean_of)
-    p, p_se = jackknife(d, share_of)
+    m, m_se = jackknife(d, members, mean_of)
+    p, p_se = jackknife(d, members, share_of)
     lines.append(f"| {k} | {len(d)} | {sum(r['passes'] for r in d)} | {p:.2f}{se(p_se, 2)} | {m:.1f}{se(m_se, 1)} | "
                  f"{min(means):.1f} | {max(means):.1f} | {sum(r['iqm'] for r in d) / len(d):.1f} |")
 write_atomic(f"{out}/draws.md", "\n".join(lines) + "\n")

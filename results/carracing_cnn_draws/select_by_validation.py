@@ -3,7 +3,9 @@
 #   python3 results/carracing_cnn_draws/select_by_validation.py   (from the repository root)
 # Over every triple of the eight runs: all three as one, the best two on the validation tracks as
 # one, the best one alone; mean of held-out means and share passing, with jackknife SEs over runs.
-import csv, itertools, json
+import csv, itertools, json, os, sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from draws_stats import jackknife, passes
 R = "results"
 files = {"s3": f"{R}/carracing_cnn/cnn1-s3", "s4": f"{R}/carracing_cnn/cnn1-s4"}
 files.update({f"s{s}": f"{R}/carracing_cnn_value/cnn1-s{s}" for s in (12, 13, 14)})
@@ -18,22 +20,16 @@ def draw(ms):
 rules = {"all three as one": lambda t: draw(t),
          "the best two on validation as one": lambda t: draw(sorted(t, key=lambda m: -val[m])[:2]),
          "the best one on validation alone": lambda t: (lambda e: (e["mean"], e["std"]))(alone[max(t, key=val.get)])}
-def stats(triples, rule):
-    scores = [rule(t) for t in triples]
-    return sum(m for m, _ in scores) / len(scores), sum(m >= 880 and s <= 60 for m, s in scores) / len(scores)
 triples = list(itertools.combinations(order, 3))
+mean_of = lambda rule: lambda ts: sum(rule(t)[0] for t in ts) / len(ts)
+share_of = lambda rule: lambda ts: sum(passes(*rule(t)) for t in ts) / len(ts)
 print("| rule, over the 56 triples | mean of held-out means | share passing |\n|---|---|---|")
 for name, rule in rules.items():
-    m, p = stats(triples, rule)
-    loo = [stats([t for t in triples if run not in t], rule) for run in order]
-    n = len(order)
-    se = [((n - 1) / n * sum((x[i] - sum(y[i] for y in loo) / n) ** 2 for x in loo)) ** 0.5 for i in (0, 1)]
-    print(f"| {name} | {m:.1f} ± {se[0]:.1f} | {p:.2f} ± {se[1]:.2f} ({round(p * 56)} of 56) |")
-def diff(ts):
-    a = [rules["the best two on validation as one"](t)[0] - rules["all three as one"](t)[0] for t in ts]
-    return sum(a) / len(a), sum(x > 0 for x in a)
-d, wins = diff(triples)
-loo = [diff([t for t in triples if run not in t])[0] for run in order]
-n = len(order)
-se = ((n - 1) / n * sum((x - sum(loo) / n) ** 2 for x in loo)) ** 0.5
+    m, m_se = jackknife(triples, set, mean_of(rule))
+    p, p_se = jackknife(triples, set, share_of(rule))
+    print(f"| {name} | {m:.1f} ± {m_se:.1f} | {p:.2f} ± {p_se:.2f} ({round(p * 56)} of 56) |")
+best_two, all_three = rules["the best two on validation as one"], rules["all three as one"]
+gain = lambda ts: sum(best_two(t)[0] - all_three(t)[0] for t in ts) / len(ts)
+d, se = jackknife(triples, set, gain)
+wins = sum(best_two(t)[0] > all_three(t)[0] for t in triples)
 print(f"\nthe best two minus all three, paired over the triples: {d:+.1f} ± {se:.1f} (higher in {wins} of 56)")
