@@ -107,7 +107,9 @@ void apply_yaml_text(PpoConfig& cfg, const std::string& text, const std::string&
   registry().apply_yaml_text(cfg, text, source);
 }
 
-std::vector<std::string> recipe_names() { return {"cleanrl", "dohare", "carracing_4m", "carracing_cnn"}; }
+std::vector<std::string> recipe_names() {
+  return {"cleanrl", "dohare", "carracing_4m", "carracing_cnn", "carracing_cnn_skips"};
+}
 
 std::string recipe_path(const std::string& name) {
   if (!listed(recipe_names(), name))

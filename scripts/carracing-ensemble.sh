@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# CarRacing's ensemble recipes: K seeds of `ppo-train --config carracing_cnn` trained at once, one
-# thread each (two: 63-65 min, three: ~100 min on a 2-core AMD EPYC VM), then driven as one
+# CarRacing's ensemble recipes: K seeds of `ppo-train --config RECIPE` (carracing_cnn unless RECIPE
+# is set; carracing_cnn_skips is the best) trained at once, one thread each (two: 63-65 min,
+# three: 90-100 min on a 2-core AMD EPYC VM), then driven as one
 # (ppo-eval --ensemble: their deterministic actions averaged) on the 100 held-out tracks. Writes,
 # under OUT_DIR (NAME: pair for two seeds, triple for three, ensemble<K> for more):
 #   seed<S>/ ...            the ppo-train runs (their log.txt holds the progress lines)
 #   NAME_eval100.json       the ensemble on the held-out tracks 2e9 .. 2e9+99
 #   NAME_worst.gif          its worst episode
 # Interrupted (Ctrl-C: each run checkpoints and exits), the same command continues every run from
-# its checkpoint; a finished run is not trained again. PPO_TRAIN and PPO_EVAL may be set, and
+# its checkpoint; a finished run is not trained again. RECIPE, PPO_TRAIN and PPO_EVAL may be set, and
 # ENSEMBLE_POLL_S (or PAIR_POLL_S), the seconds between progress lines (60).
 #   scripts/carracing-ensemble.sh OUT_DIR SEED SEED [SEED ...]
 set -euo pipefail
@@ -23,6 +24,8 @@ done
 repeated=$(printf '%s\n' "${seeds[@]}" | sort | uniq -d | head -1)
 [ -z "$repeated" ] || { echo "$me: the seeds must differ (seed $repeated is given twice)" >&2; exit 2; }
 case ${#seeds[@]} in 2) name=pair ;; 3) name=triple ;; *) name=ensemble${#seeds[@]} ;; esac
+recipe=${RECIPE:-carracing_cnn}
+[[ "$recipe" =~ ^[A-Za-z0-9_]+$ ]] || { echo "$me: RECIPE must name a recipe (e.g. carracing_cnn_skips), not '$recipe'" >&2; exit 2; }
 train=${PPO_TRAIN:-build/ppo/ppo-train}
 evaluate=${PPO_EVAL:-build/ppo/ppo-eval}
 for bin in "$train" "$evaluate"; do
@@ -46,7 +49,7 @@ for s in "${seeds[@]}"; do
     echo "$me: $dir continues from its checkpoint"
     "$train" --resume "$dir" >> "$dir/log.txt" 2>&1 &
   else
-    "$train" --continuous --config carracing_cnn --seed "$s" --threads 1 --out "$dir" > "$dir/log.txt" 2>&1 &
+    "$train" --continuous --config "$recipe" --seed "$s" --threads 1 --out "$dir" > "$dir/log.txt" 2>&1 &
   fi
 done
 # Each run's last progress line once a minute (steps, steps/s, recent return, last evaluation, ETA),

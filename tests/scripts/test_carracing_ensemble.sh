@@ -12,12 +12,14 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # The stand-in ppo-train: --out DIR (fresh) or --resume DIR; a seed listed in FAIL_SEEDS exits 1.
 cat > "$work/train" <<'SH'
 #!/usr/bin/env bash
-dir= seed= mode=fresh
+dir= seed= mode=fresh config=
 while [ $# -gt 0 ]; do
-  case $1 in --out) dir=$2; shift ;; --resume) dir=$2; mode=resume; shift ;; --seed) seed=$2; shift ;; esac
+  case $1 in --out) dir=$2; shift ;; --resume) dir=$2; mode=resume; shift ;; --seed) seed=$2; shift ;;
+    --config) config=$2; shift ;; esac
   shift
 done
 echo "$mode $(basename "$dir")" >> "$CALLS"
+[ -z "$config" ] || echo "config $config" >> "$CALLS"
 case " ${FAIL_SEEDS:-} " in *" ${dir##*seed} "*) echo "step 1024 ..."; exit 1 ;; esac
 echo "step 2000000 ..."
 touch "$dir/model.bin"
@@ -46,6 +48,7 @@ touch "$work/t/seed8/checkpoint.bin" "$work/t/seed9/model.bin"
 echo "ppo-train: done: 2000000 agent steps" > "$work/t/seed9/log.txt"
 run "$work/t" 7 8 9 > "$work/out"
 grep -qx "fresh seed7" "$CALLS" || fail "the fresh seed did not start"
+grep -qx "config carracing_cnn" "$CALLS" || fail "the fresh seed was not given the default recipe"
 grep -qx "resume seed8" "$CALLS" || fail "the checkpointed seed did not resume"
 ! grep -q "seed9" <(grep -v '^eval' "$CALLS") || fail "the finished seed was trained again"
 grep -q "seed9 is finished" "$work/out" || fail "the finished seed is not reported"
@@ -57,6 +60,13 @@ grep -qx "eval --checkpoint $work/t/seed7 --ensemble $work/t/seed8 $work/t/seed9
 if FAIL_SEEDS=12 run "$work/f" 11 12 2> "$work/err" > /dev/null; then fail "a failed run: exit 0"; fi
 grep -q "seed 12 did not finish" "$work/err" || fail "the failed seed is not named"
 ! grep -q '^eval' "$CALLS" || fail "an ensemble with a failed member was scored"
+
+# RECIPE names the members' recipe; a name that is not one is refused before anything runs.
+RECIPE=carracing_cnn_skips run "$work/r" 5 6 > /dev/null
+[ "$(grep -c '^config carracing_cnn_skips$' "$CALLS")" = 2 ] || fail "RECIPE was not given to both runs: $(cat "$CALLS")"
+if RECIPE="../x" run "$work/bad" 5 6 2> "$work/err"; then fail "a bad RECIPE: accepted"; fi
+[ ! -s "$CALLS" ] || fail "a bad RECIPE: something ran"
+grep -q "RECIPE must name a recipe" "$work/err" || fail "the bad RECIPE is not named"
 
 # The pair script: the same with two seeds (1 and 2 unless given) and the pair's file names.
 : > "$CALLS"

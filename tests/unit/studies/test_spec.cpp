@@ -154,7 +154,8 @@ TEST(StudySpec, ShippedStudiesParseAndBareNamesResolve) {
 
 // What the main job runs is what the studies measured: `ppo-train --continuous` on its defaults is
 // carracing_laps' gamma_0.995_logstd_2 config, `--config carracing_4m` is carracing_recipe's,
-// `--config carracing_cnn` is carracing_cnn's (the two-run recipe's members), and the
+// `--config carracing_cnn` is carracing_cnn's (the two-run recipe's members),
+// `--config carracing_cnn_skips` is carracing_cnn_skips' (the same with the skip aid), and the
 // studies made before the defaults changed still resolve to the old defaults' gaussian.
 TEST(StudySpec, TheMainJobsRecipesAreTheConfigsTheStudiesMeasured) {
   using kerb::ppo::PpoConfig;
@@ -184,6 +185,12 @@ TEST(StudySpec, TheMainJobsRecipesAreTheConfigsTheStudiesMeasured) {
   const auto [cnn_recipe, cnn_study] = as_run(cnn, "carracing_cnn", "cnn1", 3);
   EXPECT_EQ(cnn_recipe, cnn_study);
   EXPECT_EQ(cnn.cnn_width, 1.0);
+
+  PpoConfig skips = main_job;
+  kerb::ppo::apply_yaml_file(skips, kerb::ppo::recipe_path("carracing_cnn_skips"));
+  const auto [skips_recipe, skips_study] = as_run(skips, "carracing_cnn_skips", "cnn1_skip5", 18);
+  EXPECT_EQ(skips_recipe, skips_study);
+  EXPECT_EQ(skips.skip_penalty, 5.0);
 
   PpoConfig old = main_job;
   old.gamma = 0.99;
