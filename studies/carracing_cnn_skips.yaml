@@ -14,6 +14,10 @@
 #   adopted, and the skips and laps are reported either way.
 # - The pair 18 + 19 as one (mean rule) is the aided pair's first trial, the triple 18 + 19 + 20 its
 #   first triple trial; each passes at >= 880 with std <= 60.
+# Scored: alone 893.0 +- 27.5, 865.5 +- 107.0, 829.7 +- 136.2 (IQM 902.2, 900.2, 881.7; every run's
+# median episode skips no tile): the mean of means 862.7 misses the rule's 862.9, so by the rule the
+# aid alone is not adopted; the pair 18 + 19 901.8 +- 19.2 and the triple 903.3 +- 21.1 pass. The
+# runs took 89.8-90.4 min, three at once.
 # Run: study run carracing_cnn_skips (three runs at once, one thread each), then each run's
 #   model.bin and the ensembles with ppo-eval --episodes 100 (and --seed 1000000000 for validation).
 name: carracing_cnn_skips
