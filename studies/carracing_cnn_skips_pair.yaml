@@ -6,6 +6,8 @@
 # Decided before the runs are scored (100 held-out tracks 2e9.., deterministic, true reward, mean
 # rule): the pair 21 + 22 as one is the aided pair recipe's second fresh trial and passes at >= 880
 # with std <= 60; each run alone and the pair on the tracks 3e9.. are reported beside it.
+# Scored: the pair 888.3 +- 74.3 (IQM 904.0) fails on its std (one track lost, 231.2); alone 876.3
+# +- 76.2 and 856.9 +- 74.1. The runs took 59.9 min, side by side.
 # Run: study run carracing_cnn_skips_pair (two runs at once, one thread each), then ppo-eval.
 name: carracing_cnn_skips_pair
 out: results/carracing_cnn_skips_pair
