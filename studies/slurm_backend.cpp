@@ -2,12 +2,14 @@
 
 #include <signal.h>
 #include <sys/wait.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -135,17 +137,29 @@ std::map<std::string, SlurmTask> active_runs(const StudySpec& spec) {
   return out;
 }
 
-std::string token() {
-  std::string t = now_utc();
-  t.erase(std::remove_if(t.begin(), t.end(), [](char c) { return c == '-' || c == ':'; }), t.end());
-  return fmt::format("{}-{}", t, ::getpid());
-}
-
 volatile std::sig_atomic_t g_stop = 0;
 volatile pid_t g_child = 0;
 volatile std::sig_atomic_t g_signal = 0;
 
 }  // namespace
+
+std::string claim_submission_token(const std::string& out) {
+  std::string stamp = now_utc();
+  stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == '-' || c == ':'; }), stamp.end());
+  fs::create_directories(out + "/slurm");
+  for (int n = 0;; ++n) {
+    const std::string tok = n == 0 ? fmt::format("{}-{}", stamp, ::getpid()) : fmt::format("{}-{}-{}", stamp, ::getpid(), n);
+    const std::string path = task_list_path(out, tok);
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd >= 0) {
+      ::close(fd);
+      return tok;
+    }
+    if (errno != EEXIST)
+      throw std::runtime_error(fmt::format("cannot create {}: {} (is the study's out directory writable?)", path,
+                                           std::strerror(errno)));
+  }
+}
 
 std::string slurm_job_name(const StudySpec& spec) {
   return "kerb-" + spec.name + "-" + hash_text(fs::weakly_canonical(fs::absolute(spec.out)).string()).substr(0, 8);
@@ -227,7 +241,7 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
       fs::create_directories(dir);
       util::write_file_atomic(dir + "/study.yaml", ppo::to_yaml(run->cfg));
     }
-    const std::string tok = token();
+    const std::string tok = claim_submission_token(spec.out);
     const std::string out_abs = fs::absolute(spec.out).string();
     write_task_list(task_list_path(spec.out, tok), list);
     std::vector<std::string> args{"--job-name=" + name,

@@ -31,6 +31,12 @@ int run_study_slurm(const StudySpec& spec, const RunOptions& opt, std::ostream& 
 // process exit code.
 int run_task(const std::string& tasks_file, int index, std::ostream& log);
 
+// A new submission's token, the name of its task list OUT/slurm/<token>.tasks.json, which is
+// created here (empty, for the caller to fill) so that no two submissions share a list: two in one
+// second from one process (a detached run and its rerun, a resubmitted quick failure) would
+// otherwise write the same file, and the earlier array's pending tasks would read the later list.
+std::string claim_submission_token(const std::string& out);
+
 // The Slurm job name of a study: kerb-<name>-<hash of its output directory>.
 std::string slurm_job_name(const StudySpec& spec);
 // Run id -> "PENDING"/"RUNNING"/... for the study's runs that Slurm holds now.

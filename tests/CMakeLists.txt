@@ -66,6 +66,7 @@ add_executable(kerb_studies_tests
   unit/studies/test_tune.cpp
   unit/studies/test_binned.cpp
   unit/studies/test_evals.cpp
+  unit/studies/test_slurm_submission.cpp
 )
 target_link_libraries(kerb_studies_tests PRIVATE kerb_studies kerb_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(kerb_studies_tests PRIVATE KERB_PPO_TRAIN_BIN="$<TARGET_FILE:ppo-train>"

@@ -1,9 +1,10 @@
 // The study harness's Slurm backend against a real Slurm (scripts/slurm-local.sh start): a study
 // through Slurm gives the local backend's curves bit for bit; cancelled and requeued tasks resume
-// from their checkpoints and end where an uninterrupted run ends; a driver killed mid-study attaches
-// again without submitting twice; a failing task is recorded; without sbatch or a controller the
-// error says so and nothing is written. Without a controller they fail; a machine that cannot run
-// Slurm leaves out the `slurm` label (scripts/test.sh does, when not root).
+// from their checkpoints and end where an uninterrupted run ends; two submissions in one second
+// each run their own runs; a driver killed mid-study attaches again without submitting twice; a
+// failing task is recorded; without sbatch or a controller the error says so and nothing is
+// written. Without a controller they fail; a machine that cannot run Slurm leaves out the `slurm`
+// label (scripts/test.sh does, when not root).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -168,6 +169,30 @@ TEST(Slurm, CancelledAndRequeuedTasksResumeFromTheirCheckpoints) {
   const fs::path local = local_twin(dir, budget, 2);
   expect_same_run(r1, local / "runs/adam-s1");
   expect_same_run(r2, local / "runs/adam-s2");
+  fs::remove_all(dir);
+}
+
+TEST(Slurm, TwoSubmissionsInOneSecondEachRunTheirOwnRuns) {
+  REQUIRE_SLURM();
+  const fs::path dir = fresh_dir("twice");
+  const StudySpec s = write_and_load(dir / "s.yaml", study_text((dir / "out").string(), "slurm", 8192, 2));
+  RunOptions detached = options();
+  detached.detach = true;
+  std::ostringstream log;
+  // One process, well within a second: had the two arrays shared a task list, the first array's
+  // task would run the second's run.
+  ASSERT_EQ(run_study(select_runs(s, {"adam-s1"}), detached, log), 0) << log.str();
+  ASSERT_EQ(run_study(select_runs(s, {"adam-s2"}), detached, log), 0) << log.str();
+  log.str("");
+  ASSERT_EQ(run_study(s, options(), log), 0) << log.str();
+  EXPECT_EQ(log.str().find("submitted job array"), std::string::npos) << "the rerun submitted again:\n" << log.str();
+  for (const char* id : {"adam-s1", "adam-s2"}) {
+    EXPECT_EQ(count_events(dir / "out/runs" / id, "start"), 1) << id;
+    EXPECT_TRUE(fs::exists(dir / "out/runs" / id / "result.json")) << id;
+  }
+  const fs::path local = local_twin(dir, 8192, 2);
+  expect_same_run(dir / "out/runs/adam-s1", local / "runs/adam-s1");
+  expect_same_run(dir / "out/runs/adam-s2", local / "runs/adam-s2");
   fs::remove_all(dir);
 }
 
