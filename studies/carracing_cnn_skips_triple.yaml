@@ -8,6 +8,9 @@
 # rule): the triple 23 + 24 + 25 as one is the aided triple recipe's second fresh trial and passes
 # at >= 880 with std <= 60; each run alone, the three pairs, and the triple on the tracks 3e9.. are
 # reported beside it.
+# Scored: the triple 900.0 +- 24.1 (IQM 906.5, no track under 750) passes; alone 879.3 +- 43.0,
+# 848.7 +- 123.7, 849.0 +- 126.4; the pairs 23 + 24 893.4 +- 52.0, 23 + 25 883.5 +- 74.0, 24 + 25
+# 892.6 +- 39.8; the triple on 3e9.. 892.3 +- 65.6. The runs took 98-99 min, three at once.
 # Run: study run carracing_cnn_skips_triple (three runs at once, one thread each), then ppo-eval.
 name: carracing_cnn_skips_triple
 out: results/carracing_cnn_skips_triple
